@@ -20,7 +20,8 @@ A = 1e-3  # particle radius [m]
 def make_engine(position, velocity=None, *, normal="hertz", latching=False, restitution=0.9, friction=0.5,
                 wall_friction=None, rolling=0.0, end_mode=1, drum_radius=0.05, drum_length=0.02, omega=0.0,
                 gravity=(0.0, 0.0, 0.0), dt=None, dt_fraction=0.1, skin=5e-4, radius=A, k1=None,
-                angular_velocity=None, sort=True, tangential=0, rolling_code=0, rocking=(0.0, 0.0)):
+                angular_velocity=None, sort=True, tangential=0, rolling_code=0, rocking=(0.0, 0.0),
+                lifters=(0, 0.0, 0.0)):
     st = ParticleState.from_spheres(position, radius, RHO, velocity=velocity, angular_velocity=angular_velocity)
     m = float(st.mass[0])
     if k1 is None:
@@ -37,7 +38,8 @@ def make_engine(position, velocity=None, *, normal="hertz", latching=False, rest
             dt = dt_fraction * math.pi * math.sqrt(0.5 * m / k1)
     cfg = EngineConfig(normal_code(normal, latching), tangential, rolling_code, end_mode, pp, pw, drum_radius,
                        drum_length, omega, dt, skin, gravity=gravity, rocking_amplitude_rad=rocking[0],
-                       rocking_frequency_hz=rocking[1], sort_particles=sort)
+                       rocking_frequency_hz=rocking[1], sort_particles=sort, lifter_count=lifters[0],
+                       lifter_height_m=lifters[1], lifter_thickness_m=lifters[2])
     return Engine(cfg, st)
 
 

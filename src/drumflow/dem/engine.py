@@ -32,11 +32,16 @@ from .neighbours import build_half_list, carry_history, reverse_index, spatial_o
 from .state import ParticleState
 from .walls.cylinder import cylinder_contact
 from .walls.end_walls import PERIODIC, ROTATING
+from .walls.lifters import lifter_contact
 from .walls.motion import gravity_vector
 
 # geometry / control vector indices
 G_RADIUS, G_LENGTH, G_OMEGA, G_GX, G_GY, G_GZ, G_BETA, G_ROCK_F, G_DT, G_SKIN = range(10)
-N_GEOM = 10
+#: lifters: count, height, half thickness, then (cos, sin) of each plate's angle at t = 0
+G_NLIFT, G_LIFT_H, G_LIFT_HT, G_LIFT0 = 10, 11, 12, 13
+#: most lifters
+MAX_LIFTERS = 24
+N_GEOM = G_LIFT0 + 2 * MAX_LIFTERS
 #: number of wall history rows per particle: cylinder, end wall z = 0, end wall z = L
 N_WALLS = 3
 #: below this many particles the kernels run on one thread
@@ -62,17 +67,19 @@ def _wall_contact(nlaw, tlaw, rlaw, nx, ny, nz, delta, ai, m, vel, omg, i, vwx, 
 
 
 @njit(cache=True, fastmath=False, parallel=True, error_model="numpy")
-def compute_forces(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, force, torque,
+def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
                    row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                   wall_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio, wall_torque,
+                   wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio, wall_torque,
                    inv_mass, inv_inertia, half_dt):
     """Contact forces and torques at time t; ``dt_hist`` the spring increment time (0: no update).
     With half_dt > 0 the closing half kick v += half_dt F/m, w += half_dt T/I is fused into the
-    gather loop (one pass less over the particles)."""
+    gather loop (one pass less over the particles). ``lifters`` (literal 0/1) compiles the lifter
+    contacts in or out; their tangential springs live in ``lifter_history`` (row n_lifters i + l)."""
     literally(nlaw)
     literally(tlaw)
     literally(rlaw)
     literally(end_mode)
+    literally(lifters)
     n = pos.shape[0]
     length = geom[G_LENGTH]
     # ---- pairs: one slot each
@@ -129,6 +136,21 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, force, 
     omega = geom[G_OMEGA]
     radius = geom[G_RADIUS]
     gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
+    n_lift = 0
+    lift_h = 0.0
+    lift_ht = 0.0
+    cw = 1.0
+    sw = 0.0
+    lift_far = 0.0
+    if lifters:
+        n_lift = int(geom[G_NLIFT])
+        lift_h = geom[G_LIFT_H]
+        lift_ht = geom[G_LIFT_HT]
+        cw = math.cos(omega * t)
+        sw = math.sin(omega * t)
+        # particles with r below this never touch a plate (margin: the skin, far more than a step's
+        # displacement, so a contact's history is always cleared on the way in)
+        lift_far = radius - lift_h - geom[G_SKIN]
     for i in prange(n):
         m = mass[i]
         fx = m * gx
@@ -206,6 +228,31 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, force, 
                 else:
                     for w in range(wall_history.shape[1]):
                         wall_history[kw, w] = 0.0
+        if lifters:
+            far = lift_far - ai
+            if far <= 0.0 or x * x + y * y >= far * far:
+                for li_ in range(n_lift):
+                    kl = n_lift * i + li_
+                    cb = geom[G_LIFT0 + 2 * li_]
+                    sb = geom[G_LIFT0 + 2 * li_ + 1]
+                    delta, nx, ny, px, py = lifter_contact(x, y, ai, radius, lift_h, lift_ht,
+                                                           cb * cw - sb * sw, sb * cw + cb * sw)
+                    if delta > 0.0:
+                        wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
+                            nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, -omega * py,
+                            omega * px, omega, lifter_history, kl, P_pw, dt_hist)
+                        fx += wfx
+                        fy += wfy
+                        fz += wfz
+                        tx += wtx
+                        ty += wty
+                        tz += wtz
+                        drum_tz -= px * wfy - py * wfx + qz
+                        if delta / ai > worst:
+                            worst = delta / ai
+                    else:
+                        for w in range(lifter_history.shape[1]):
+                            lifter_history[kl, w] = 0.0
         overlap_ratio[i] = worst
         wall_torque[i] = drum_tz
         force[i, 0] = fx
@@ -253,9 +300,9 @@ def _kick_drift(pos, vel, omg, force, torque, inv_mass, inv_inertia, dt, x_ref, 
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
-def advance(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, inv_mass, inv_inertia, force, torque,
-            row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
-            P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
+def advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia, force,
+            torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
+            lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
     """Run up to ``nsteps`` whole steps from time t0. Returns (steps done, time, needs_rebuild).
 
     When a drift moves a particle more than skin/2 from ``x_ref`` it returns with needs_rebuild = 1
@@ -265,6 +312,7 @@ def advance(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, inv_mass, inv_
     literally(tlaw)
     literally(rlaw)
     literally(end_mode)
+    literally(lifters)
     dt = geom[G_DT]
     limit = 0.25 * geom[G_SKIN] * geom[G_SKIN]
     t = t0
@@ -281,9 +329,9 @@ def advance(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, inv_mass, inv_
             if worst > limit:
                 return s, t, 1
         mid_step = 0
-        compute_forces(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, force, torque,
+        compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
                        row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                       wall_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
+                       wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
                        inv_mass, inv_inertia, 0.5 * dt)
         tq = 0.0
         for i in range(n):
@@ -298,8 +346,9 @@ class EngineDiverged(RuntimeError):
 
 
 @functools.lru_cache(maxsize=None)
-def step_functions(nlaw: int, tlaw: int, rlaw: int, end_mode: int):
-    """The step functions specialised for one combination of laws: (advance, forces).
+def step_functions(nlaw: int, tlaw: int, rlaw: int, end_mode: int, lifters: int = 0):
+    """The step functions specialised for one combination of laws (and lifters on / off): (advance,
+    forces).
 
     The law codes are closure constants of two small jitted entry points, so they reach the cached
     kernels as Numba literals (compile-time constants); calling the entries from Python costs
@@ -307,19 +356,20 @@ def step_functions(nlaw: int, tlaw: int, rlaw: int, end_mode: int):
 
     @njit(fastmath=False)
     def advance_entry(pos, vel, omg, rad, mass, inv_mass, inv_inertia, force, torque, row_start, partner,
-                      rev_start, rev_pair, history, active, pair_buffer, wall_history, P_pp, P_pw, geom, t0,
-                      nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
-        return advance(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, inv_mass, inv_inertia, force,
-                       torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                       wall_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio,
+                      rev_start, rev_pair, history, active, pair_buffer, wall_history, lifter_history, P_pp,
+                      P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
+        return advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia,
+                       force, torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                       wall_history, lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio,
                        wall_torque, torque_sum)
 
     @njit(fastmath=False)
     def forces_entry(pos, vel, omg, rad, mass, force, torque, row_start, partner, rev_start, rev_pair,
-                     history, active, pair_buffer, wall_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio,
-                     wall_torque, inv_mass, inv_inertia):
-        return compute_forces(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, force, torque, row_start,
-                              partner, rev_start, rev_pair, history, active, pair_buffer, wall_history, P_pp,
+                     history, active, pair_buffer, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
+                     overlap_ratio, wall_torque, inv_mass, inv_inertia):
+        return compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                              row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
+                              lifter_history, P_pp,
                               P_pw, geom, t, dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, 0.0)
 
     return advance_entry, forces_entry
@@ -347,6 +397,15 @@ class EngineConfig:
     #: Numba threads (None: all); systems below SMALL_SYSTEM particles always run on one thread,
     #: where a parallel region's start-up costs more than the work
     threads: int | None = None
+    #: lifters (flights, :mod:`.walls.lifters`): count (0 = none, compiled out), radial height,
+    #: tangential thickness [m]
+    lifter_count: int = 0
+    lifter_height_m: float = 0.0
+    lifter_thickness_m: float = 0.0
+
+    @property
+    def lifters_code(self) -> int:
+        return 1 if self.lifter_count > 0 else 0
 
     def geometry_vector(self) -> np.ndarray:
         g = np.zeros(N_GEOM)
@@ -358,6 +417,16 @@ class EngineConfig:
         g[G_ROCK_F] = self.rocking_frequency_hz
         g[G_DT] = self.dt_s
         g[G_SKIN] = self.skin_m
+        if self.lifter_count > 0:
+            if self.lifter_count > MAX_LIFTERS:
+                raise ValueError(f"lifter_count = {self.lifter_count}: at most {MAX_LIFTERS}")
+            g[G_NLIFT] = self.lifter_count
+            g[G_LIFT_H] = self.lifter_height_m
+            g[G_LIFT_HT] = 0.5 * self.lifter_thickness_m
+            for k in range(self.lifter_count):
+                th = 2.0 * math.pi * k / self.lifter_count
+                g[G_LIFT0 + 2 * k] = math.cos(th)
+                g[G_LIFT0 + 2 * k + 1] = math.sin(th)
         return g
 
 
@@ -378,6 +447,7 @@ class Engine:
         self.force = np.zeros((n, 3))
         self.torque = np.zeros((n, 3))
         self.wall_history = np.zeros((N_WALLS * n, self.history_width))
+        self.lifter_history = np.zeros((self.config.lifter_count * n, self.history_width))
         self.history = np.zeros((0, self.history_width))
         self.row_start = np.zeros(n + 1, np.int64)
         self.partner = np.zeros(0, np.int32)
@@ -442,6 +512,10 @@ class Engine:
                 width = self.wall_history.shape[1]
                 wh = self.wall_history.reshape(n, N_WALLS, width)[order]
                 self.wall_history = np.ascontiguousarray(wh.reshape(N_WALLS * n, width))
+                nl = self.config.lifter_count
+                if nl:
+                    lh = self._lifter_history().reshape(n, nl, width)[order]
+                    self.lifter_history = np.ascontiguousarray(lh.reshape(nl * n, width))
         row_start, partner = build_half_list(st.position, st.radius, self.config.skin_m, self.z_period,
                                              self.cell_size, box_lo, box_hi)
         if carry and self.partner.size:
@@ -459,13 +533,22 @@ class Engine:
     # ------------------------------------------------------------------ stepping
     def _forces(self, dt_hist: float) -> None:
         c, st = self.config, self.state
-        _, forces = step_functions(c.normal_code, c.tangential_code, c.rolling_code, c.end_mode)
+        _, forces = step_functions(c.normal_code, c.tangential_code, c.rolling_code, c.end_mode, c.lifters_code)
         forces(st.position,
                        st.velocity, st.angular_velocity, st.radius, st.mass, self.force, self.torque,
                        self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
-                       self.active, self.pair_buffer, self.wall_history, c.params_pp, c.params_pw,
+                       self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw,
                        self.geom, self.time, dt_hist, self.overlap_ratio, self.wall_torque, st.inv_mass,
                        st.inv_inertia)
+
+    def _lifter_history(self) -> np.ndarray:
+        """The lifter springs, (lifter_count n, width), resized (zeros) when the configuration's count
+        changed (e.g. an engine built without lifters and given a configuration with them)."""
+        want = (self.config.lifter_count * self.state.n, self.history_width)
+        lh = getattr(self, "lifter_history", None)
+        if lh is None or lh.shape != want:
+            self.lifter_history = np.zeros(want)
+        return self.lifter_history
 
     def threads(self) -> int:
         if self.state.n < SMALL_SYSTEM:
@@ -485,14 +568,14 @@ class Engine:
         c, st = self.config, self.state
         done = 0
         torque_sum = np.zeros(1)
-        stepper, _ = step_functions(c.normal_code, c.tangential_code, c.rolling_code, c.end_mode)
+        stepper, _ = step_functions(c.normal_code, c.tangential_code, c.rolling_code, c.end_mode, c.lifters_code)
         t_start = self.time
         while done < nsteps:
             s, t, need = stepper(
                 st.position, st.velocity,
                 st.angular_velocity, st.radius, st.mass, st.inv_mass, st.inv_inertia, self.force,
                 self.torque, self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
-                self.active, self.pair_buffer, self.wall_history, c.params_pp, c.params_pw, self.geom,
+                self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw, self.geom,
                 self.time, nsteps - done, self._mid_step, self.x_ref, self.disp2, self.overlap_ratio,
                 self.wall_torque, torque_sum)
             done += s
@@ -526,6 +609,7 @@ class Engine:
         """Everything needed to continue bit-identically (state, forces, lists, history)."""
         out = {f"state_{k}": v for k, v in self.state.arrays().items()}
         out.update(force=self.force, torque=self.torque, wall_history=self.wall_history,
+                   lifter_history=self._lifter_history(),
                    history=self.history, row_start=self.row_start, partner=self.partner,
                    active=self.active, pair_buffer=self.pair_buffer, x_ref=self.x_ref,
                    overlap_ratio=self.overlap_ratio,
@@ -545,6 +629,10 @@ class Engine:
         width = eng.history_width
         eng.wall_history = np.ascontiguousarray(np.array(data["wall_history"])[:, :width])
         eng.history = np.ascontiguousarray(np.array(data["history"])[:, :width])
+        if "lifter_history" in data and np.shape(data["lifter_history"])[0] == config.lifter_count * n:
+            eng.lifter_history = np.ascontiguousarray(np.array(data["lifter_history"])[:, :width])
+        else:
+            eng.lifter_history = np.zeros((config.lifter_count * n, width))
         eng.row_start = np.array(data["row_start"])
         eng.partner = np.array(data["partner"])
         eng.rev_start, eng.rev_pair = reverse_index(eng.row_start, eng.partner, n)

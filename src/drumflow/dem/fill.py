@@ -7,7 +7,7 @@ lower drum, settling, tagging.
 * Placement: sites of a simple cubic lattice of pitch 2 a_max (1 + gap) inside the cylinder
   (r <= R - a_max (1 + gap)) and between the end walls, taken from the lowest up (ties broken at
   random with the seed); each particle gets a random offset inside its site's free margin, so no two
-  particles overlap and none touches a wall. If the drum has fewer sites than particles, it fails at
+  particles overlap and none touches a wall (or a lifter). If the drum has fewer sites than particles, it fails at
   once with a message (bounded work, never a hang).
 * Settling: the drum at rest under gravity until the kinetic energy is below ratio * N m g d, or a
   time limit (then a warning is logged and the run goes on).
@@ -65,8 +65,12 @@ def fill_volume(fill: float, radius: float, length: float, packing: float) -> fl
 
 
 def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng: np.random.Generator,
-                        periodic: bool = False, gap: float = 0.05) -> np.ndarray:
-    """Non-overlapping centres for ``diameters`` from the bottom of the drum up (see module doc)."""
+                        periodic: bool = False, gap: float = 0.05,
+                        lifters: tuple[int, float, float] | None = None) -> np.ndarray:
+    """Non-overlapping centres for ``diameters`` from the bottom of the drum up (see module doc).
+
+    ``lifters`` = (count, height, thickness): sites closer than half a pitch to a plate (at its t = 0
+    angle) are left out, so no particle starts inside or touching a lifter."""
     n = diameters.size
     a_max = 0.5 * float(diameters.max())
     pitch = 2.0 * a_max * (1.0 + gap)
@@ -84,6 +88,10 @@ def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng
     g = np.arange(-m, m + 1) * pitch
     gx, gy = np.meshgrid(g, g, indexing="ij")
     inside = gx**2 + gy**2 <= r_max**2
+    if lifters is not None and lifters[0] > 0:
+        from .walls.lifters import inside_lifters
+
+        inside &= ~inside_lifters(gx, gy, lifters[0], radius, lifters[1], lifters[2], 0.5 * pitch)
     sx, sy = gx[inside], gy[inside]
     sites_per_layer = sx.size
     total = sites_per_layer * zs.size

@@ -92,6 +92,7 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
             log.info(f"WARNING: model.dem.time_step_s = {dt:g} s is {dt / t_ref:.2f} of the {name} "
                      f"({t_ref:.3g} s), above the safe {SAFE_TIME_STEP_FRACTION}")
     omega = case.operation.omega_rad_s if omega is None else omega
+    s.lifters.check_drum(case.drum.radius_m)
     skin = s.neighbour_skin_m if s.neighbour_skin_m is not None else 0.5 * d
     cfg = EngineConfig(
         normal_code=normal_code(s.normal_law, s.latching_spring), tangential_code=tangential_code(s.tangential_law),
@@ -99,7 +100,8 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
         params_pw=pw, drum_radius_m=case.drum.radius_m, drum_length_m=case.drum.length_m, omega_rad_s=omega,
         dt_s=dt, skin_m=skin, gravity=(0.0, -g, 0.0), rocking_amplitude_rad=math.radians(s.rocking_amplitude_deg),
         rocking_frequency_hz=rock_frequency_hz(omega, s.rocking_cycles_per_revolution),
-        sort_particles=s.sort_particles, threads=s.threads)
+        sort_particles=s.sort_particles, threads=s.threads, lifter_count=s.lifters.count,
+        lifter_height_m=s.lifters.height_m, lifter_thickness_m=s.lifters.thickness_m)
     return Setup(cfg, dt, t_ref, name, k1)
 
 
@@ -115,8 +117,10 @@ def initial_state(case, s: DemSettings) -> ParticleState:
     else:
         vol = fill_volume(case.operation.fill, case.drum.radius_m, case.drum.length_m, mat.packing_fraction)
         diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, total_volume=vol)
+    lift = s.lifters
     pos = place_in_lower_drum(diam, case.drum.radius_m, case.drum.length_m, rng,
-                              periodic=case.drum.end_walls == "periodic")
+                              periodic=case.drum.end_walls == "periodic",
+                              lifters=(lift.count, lift.height_m, lift.thickness_m) if lift.count else None)
     vel = rng.normal(0.0, 0.01 * math.sqrt(case.operation.gravity_m_s2 * mat.particle_diameter_m), pos.shape)
     return ParticleState.from_spheres(pos, 0.5 * diam, mat.particle_density_kg_m3, velocity=vel)
 
@@ -351,6 +355,7 @@ def _result(case, s: DemSettings, eng: Engine, setup: Setup, pdir: Path, log, in
     omega = case.operation.omega_rad_s
     metrics["froude"] = float(numbers.froude_number(omega, case.drum.radius_m, case.operation.gravity_m_s2))
     metrics["psi_omega"] = float(numbers.psi_omega(omega, case.drum.radius_m, case.operation.gravity_m_s2))
+    meas = None
     try:
         from ..analysis.frames import DrumGeometry
         from ..analysis.measure import analyse_particles
@@ -371,12 +376,38 @@ def _result(case, s: DemSettings, eng: Engine, setup: Setup, pdir: Path, log, in
         log.info(f"dem: measurement of the snapshots failed ({type(exc).__name__}: {exc}); "
                  "metrics from drumflow.analysis left out")
     tl = np.array(eng.torque_log, float).reshape(-1, 2)
+    from .figures import draw_end_view, draw_time_series, snapshot_kinetic_energy
+
+    snaps = sorted(pdir.glob("snapshot_*.npz"))
+    ke_t, ke = snapshot_kinetic_energy(snaps, case.material.particle_density_kg_m3)
     fields = xr.Dataset(
         {"drum_torque": ("time", tl[:, 1], {"units": "N m", "long_name":
-                                             "torque about +z exerted by the charge on the drum (chunk mean)"})},
-        coords={"time": ("time", tl[:, 0], {"units": "s"})},
+                                             "torque about +z exerted by the charge on the drum (chunk mean)"}),
+         "kinetic_energy": ("snapshot_time", ke, {"units": "J", "long_name":
+                                                  "kinetic energy of the charge (translation + rotation)"})},
+        coords={"time": ("time", tl[:, 0], {"units": "s"}),
+                "snapshot_time": ("snapshot_time", ke_t, {"units": "s"})},
         attrs={"model": "dem", "time_step_s": setup.time_step_s,
                "time_step_fraction_of_reference": setup.time_step_s / setup.reference_time_s,
                "reference_time": setup.reference_name, "particles": int(eng.state.n),
                "settled": int(bool(info.get("settled", True)))})
-    return ModelResult(metrics=metrics, fields=fields)
+    figures: dict = {}
+    captions: dict[str, str] = {}
+    surf = getattr(meas, "surface", None)
+    chord = surf.chord if surf is not None else None
+    angle = float(surf.angle_fit_deg) if surf is not None else None
+    lift = s.lifters
+    lifters = (lift.count, lift.height_m, lift.thickness_m) if lift.count else None
+    if snaps:
+        last = snaps[-1]
+        rpm = case.operation.omega_rad_s * 30.0 / math.pi
+        figures["dem_end_view"] = lambda path, dpi: draw_end_view(
+            path, dpi, last, case.drum.radius_m, omega, rpm, chord=chord, angle_deg=angle, lifters=lifters)
+        captions["dem_end_view"] = (
+            "End view of the last snapshot: particle centres projected on the drum cross-section, coloured by "
+            "speed; dashed: the measured mid-chord free surface (second half of the run)"
+            + (f", dynamic angle {angle:.1f} deg." if angle is not None else "."))
+    figures["dem_time_series"] = lambda path, dpi: draw_time_series(path, dpi, tl[:, 0], tl[:, 1], ke_t, ke, omega)
+    captions["dem_time_series"] = ("Torque the charge exerts on the drum (chunk means; negative = resisting, power "
+                                   "draw = -torque omega) and the kinetic energy of the charge at the snapshots.")
+    return ModelResult(metrics=metrics, fields=fields, figures=figures, captions=captions)

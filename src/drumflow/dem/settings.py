@@ -8,9 +8,10 @@ the wall's restitution and rolling friction.
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 
 class SizeDistribution(BaseModel):
@@ -29,14 +30,50 @@ class SizeDistribution(BaseModel):
         0.1, ge=0.0, le=0.3, description="normal: standard deviation / mean diameter (truncated at +-2 std)")
 
 
+MAX_LIFTERS = 24
+
+
 class Lifters(BaseModel):
-    """Lifters (flights) on the drum wall. Not implemented yet: count must be 0."""
+    """Lifters (flights): ``count`` thin rectangular plates on the drum wall, equally spaced in angle
+    (the first at angle 0 at t = 0), turning with the drum; each reaches ``height_m`` radially inward
+    from the wall, is ``thickness_m`` thick and spans the drum length. ``height_m`` must be below
+    drum.radius_m / 2 (checked against the case when the run starts)."""
 
     model_config = ConfigDict(extra="forbid")
 
-    count: int = Field(0, ge=0, le=0, description="number of lifters (only 0 is supported in this version)")
-    height_m: float = Field(0.01, gt=0.0, description="radial height of a lifter plate [m]")
-    thickness_m: float = Field(0.002, gt=0.0, description="thickness of a lifter plate [m]")
+    count: int = Field(0, ge=0, le=MAX_LIFTERS, description="number of lifters (0 = none)")
+    height_m: float = Field(0.01, gt=0.0, description="radial height of a lifter plate [m], below "
+                            "drum.radius_m / 2")
+    thickness_m: float = Field(0.002, gt=0.0, description="tangential thickness of a lifter plate [m], below "
+                               "height_m")
+
+    @field_validator("count", mode="before")
+    @classmethod
+    def _count_range(cls, v):
+        if isinstance(v, (int, float)) and not isinstance(v, bool) and not 0 <= v <= MAX_LIFTERS:
+            raise ValueError(f"model.dem.lifters.count = {v}: allowed range 0 to {MAX_LIFTERS}")
+        return v
+
+    @model_validator(mode="after")
+    def _thin(self) -> "Lifters":
+        if self.thickness_m >= self.height_m:
+            raise ValueError(f"model.dem.lifters.thickness_m = {self.thickness_m:g} m: must be below "
+                             f"height_m = {self.height_m:g} m (allowed range 0 < thickness_m < height_m)")
+        return self
+
+    def check_drum(self, radius_m: float) -> None:
+        """Raise ValueError unless the plates fit the drum: height_m < R / 2 and the plates do not
+        touch one another at their inner edge (count thickness_m < 2 pi (R - height_m))."""
+        if self.count == 0:
+            return
+        if not self.height_m < 0.5 * radius_m:
+            raise ValueError(f"model.dem.lifters.height_m = {self.height_m:g} m: must be below drum.radius_m / 2 "
+                             f"= {0.5 * radius_m:g} m (allowed range 0 < height_m < {0.5 * radius_m:g} m)")
+        gap = 2.0 * math.pi * (radius_m - self.height_m) / self.count
+        if self.thickness_m >= gap:
+            raise ValueError(f"model.dem.lifters.thickness_m = {self.thickness_m:g} m: {self.count} plates of "
+                             f"this thickness touch at their inner edge (allowed range 0 < thickness_m < "
+                             f"{gap:g} m)")
 
 
 class DemSettings(BaseModel):
