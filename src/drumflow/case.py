@@ -25,8 +25,11 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from . import materials as lib
+from .continuum.closures.settings import ContinuumSettings  # lazy packages: no numba import
 from .dem.settings import DemSettings
 from .registry import model_kinds
+
+
 
 #: the densest packing of equal spheres, pi / (3 sqrt 2) (Kepler; Hales 2005)
 DENSEST_PACKING = math.pi / (3.0 * math.sqrt(2.0))
@@ -188,16 +191,21 @@ class AnalyticSettings(_Section):
 
 class ModelSection(_Section):
     """Which model runs the case, and its settings. The settings table of the chosen simulation
-    model (``[model.dem]``) is filled in with its defaults when the case names that model."""
+    model (``[model.dem]``, ``[model.continuum]``) is filled in with its defaults when the case names that model."""
 
     kind: str = Field("analytic", description="model: " + ", ".join(model_kinds()))
     analytic: AnalyticSettings = Field(default_factory=AnalyticSettings)
     dem: DemSettings | None = Field(None, description="DEM settings [model.dem]; defaults when kind = 'dem'")
+    continuum: ContinuumSettings | None = Field(
+        None, description="continuum settings [model.continuum]; defaults when kind = 'continuum'"
+    )
 
     @model_validator(mode="after")
     def _settings_of_the_chosen_model(self) -> "ModelSection":
         if self.kind == "dem" and self.dem is None:
             self.dem = DemSettings()
+        if self.kind == "continuum" and self.continuum is None:
+            self.continuum = ContinuumSettings()
         return self
 
     @field_validator("kind")

@@ -13,6 +13,7 @@ from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
 from . import case as schema
+from .continuum.closures.settings import ContinuumSettings
 from .dem.settings import DemSettings, Lifters, SizeDistribution
 from .materials import FLUIDS, MATERIALS
 
@@ -24,6 +25,7 @@ _SECTIONS: list[tuple[str, type[BaseModel]]] = [
     ("model", schema.ModelSection),
     ("model.analytic", schema.AnalyticSettings),
     ("model.analytic.sections", schema.LayerSectionInput),
+    ("model.continuum", ContinuumSettings),
     ("model.dem", DemSettings),
     ("model.dem.size_distribution", SizeDistribution),
     ("model.dem.lifters", Lifters),

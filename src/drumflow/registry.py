@@ -20,6 +20,10 @@ MODELS: dict[str, tuple[str, str]] = {
         "drumflow.analytic.model:run_analytic",
         "instant: dimensionless groups, regime (Mellmann 2001), 001 scalings, three-zone pattern (000)",
     ),
+    "continuum": (
+        "drumflow.continuum.model:run_continuum",
+        "2D Euler-Euler two-fluid cross-section (001, 002, 004): mu(I) closures, fields and surface angle",
+    ),
     "dem": (
         "drumflow.dem.model:run_dem",
         "3D spheres in a rotating, optionally rocking drum (003): Hertz-Mindlin or linear contacts",

@@ -57,7 +57,7 @@ def test_build_closures_takes_material_values():
     (main,) = cs.solid_stress.parts
     assert isinstance(main, mu_i.MuIStress)
     assert (main.mu_s, main.mu_d, main.i0) == (GLASS.mu_s, GLASS.mu_d, GLASS.inertial_number_i0)
-    assert main.phi_c == 0.57
+    assert main.phi_c == 0.635  # dilatancy_phi_c defaults to phi_max_eq11
     assert cs.drag.name == "gidaspow" and cs.drag.diameter_m == GLASS.particle_diameter_m
     assert cs.extra_fields == ()
     kt = build_closures(
@@ -82,12 +82,15 @@ def test_every_registered_closure_builds_and_runs(family):
             "solid_stress": {"solid_stress": name} if name != "none" else None,
             "frictional": {"frictional": name, "linear_epsilon_s": 0.01},
             "wall": {"wall": name},
+            "end_walls": {"end_walls": name},
         }[family]
         if overrides is None:
             continue
         if family == "frictional":
             overrides["solid_stress"] = "kinetic_theory"
-        cs = build_closures(ContinuumSettings(**overrides), GLASS, AIR)
+        cs = build_closures(ContinuumSettings(**overrides), GLASS, AIR, drum_length_m=0.03)
+        assert cs.end_walls.name == (name if family == "end_walls" else "coulomb")
+        assert np.all(cs.end_walls.coefficient(np.array([0.0, 50.0]), np.array([0.1, 0.0])) >= 0)
         state = SolidState(
             phi=np.array([0.3, 0.55, 0.6]), shear_rate=np.array([5.0, 1.0, 0.0]),
             granular_temperature=np.array([1e-3, 1e-4, 0.0]),

@@ -91,13 +91,14 @@ def test_settling_column_packs_without_overshoot():
 def _bagnold_setup(ny, start, H=0.02, theta_deg=25.0):
     """Periodic strip of depth H, rough (no-slip) base, free-slip lid, gravity tilted by theta.
     mu(I) = tan(theta) gives I; eq11_shear's dilatancy law gives the uniform phi = phi_c/(1 + b I);
-    Bagnold: u(z) = (2/3)(I/d) sqrt(phi g cos theta) (H^1.5 - (H - z)^1.5)."""
+    Bagnold: u(z) = (2/3)(I/d) sqrt(phi g cos theta) (H^1.5 - (H - z)^1.5). phi_c = 0.57 (eq 11's
+    phi_min, below which eq 11 vanishes): the layer's pressure is then the shear-induced one alone."""
     th = math.radians(theta_deg)
-    st = ContinuumSettings()
+    st = ContinuumSettings(dilatancy_phi_c=0.57)
     mu = math.tan(th)
     i0 = 0.279
     inertial = i0 * (mu - GLASS.mu_s) / (GLASS.mu_d - mu)
-    phi_b = st.phi_min_eq11 / (1 + st.dilatancy_b * inertial)
+    phi_b = st.dilatancy_phi_c / (1 + st.dilatancy_b * inertial)
     d = GLASS.particle_diameter_m
     g = strip_grid(1, ny, H / ny, top="free_slip")
     S = _solver(g, st, gravity=(9.81 * math.sin(th), -9.81 * math.cos(th)))

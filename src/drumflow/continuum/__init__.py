@@ -1,10 +1,21 @@
 """The ``continuum`` model: a 2D Euler-Euler two-fluid model of the drum cross-section.
 
-So far this package holds the physics closures (:mod:`drumflow.continuum.closures`) and their
-settings schema :class:`ContinuumSettings` (``[model.continuum]`` of a case file); the solver that
-uses them is not part of it yet.
+:mod:`.closures` (physics closures and the ``[model.continuum]`` schema), the solver core
+(:mod:`.grid`, :mod:`.operators`, :mod:`.solver`) and the runner (:mod:`.model`). Names are
+imported on first use (PEP 562), so reading a case file does not import Numba.
 """
 
-from .closures import ContinuumSettings, build_closures
+from __future__ import annotations
 
-__all__ = ["ContinuumSettings", "build_closures"]
+import importlib
+
+_LAZY = {"ContinuumSettings": ".closures.settings", "build_closures": ".closures.registry",
+         "run_continuum": ".model"}
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name):
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -49,6 +49,7 @@ import scipy.sparse.linalg as spla
 
 from . import operators as op
 from .closures.base import SolidState
+from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
 from .grid import Grid
@@ -94,6 +95,7 @@ class ContinuumSolver:
             raise ValueError(f"wall closure {closures.wall.name!r} is not supported yet (no_slip only)")
         self.stress = closures.solid_stress
         self.drag = closures.drag
+        self.end_walls = getattr(closures, "end_walls", None) or NoEndWalls()
         self.rho_s = float(rho_s)
         self.rho_f = float(fluid_density)
         self.mu_f = float(fluid_viscosity)
@@ -286,12 +288,16 @@ class ContinuumSolver:
         k_res = rho_s * o.phi_res / o.tau_res
         slip = np.hypot(s.uf - s.us, s.vf - s.vs)
         K = np.where(act, np.asarray(self.drag.coefficient(phie, slip), dtype=float) + k_res, 0.0)
+        # end-wall friction: a point-implicit drag of the solids towards the rigid (wall) motion
+        Kw = np.where(act & (phi > o.phi_cfl),
+                      self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.urx, s.vs - self.ury)), 0.0)
 
         # --- face forces (balanced; the true phi: no force on the solids of an empty cell) --------
         phx, phy = op.face_average(phi, g.ax, g.ay)
         phex, phey = op.face_average(phie, g.ax, g.ay)
         pfx, pfy = op.face_average(phif, g.ax, g.ay)
         kx, ky = op.face_average(K, g.ax, g.ay)
+        kwx, kwy = op.face_average(Kw, g.ax, g.ay)
         gpx, gpy = op.face_gradients(s.p, g.ax, g.ay, h)
         gsx, gsy = op.face_gradients(s.p_s, g.ax, g.ay, h)
         fsx = -phx * gpx - gsx + phx * rho_s * self.g[0]
@@ -328,10 +334,10 @@ class ContinuumSolver:
         # point-implicit upwind advection (diagonal w = inflow rate implicit)
         w_s = rho_s * op.inflow_rate(Qsx, Qsy, g.alpha, h)
         w_f = rho_f * op.inflow_rate(Qfx, Qfy, g.alpha, h)
-        A_s = phie * rho_s / dt + K + w_s
+        A_s = phie * rho_s / dt + K + w_s + Kw
         A_f = phif * rho_f / dt + K + Dv + w_f
-        bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + Fsx
-        bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + Fsy
+        bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + Fsx + Kw * self.urx
+        bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + Fsy + Kw * self.ury
         bfu = phif * rho_f * s.uf / dt - rho_f * adv_fu + w_f * s.uf + Ffx + visc_fu + Dv * self.urx
         bfv = phif * rho_f * s.vf / dt - rho_f * adv_fv + w_f * s.vf + Ffy + visc_fv + Dv * self.ury
         A_eff = A_s - K * K / A_f
@@ -356,18 +362,18 @@ class ContinuumSolver:
         vf_star = np.where(act, (bfv + K * vs_star) / A_f, 0.0)
 
         # --- face velocities (momentum interpolation with the 2x2 drag-coupled inverse) ---------
-        def face_inverse(phs, phf, kk):
-            a_s = phs * rho_s / dt + kk
+        def face_inverse(phs, phf, kk, kw):
+            a_s = phs * rho_s / dt + kk + kw
             a_f = phf * rho_f / dt + kk
             det = a_s * a_f - kk * kk
             det = np.where(det > 0, det, 1.0)
             return a_s, a_f, det
 
         out = {}
-        for d, (ph_s, ph_f, kk, fs, ff, Fs_c, Ff_c, aper) in enumerate((
-            (phex, pfx, kx, fsx, ffx, Fsx, Ffx, g.ax), (phey, pfy, ky, fsy, ffy, Fsy, Ffy, g.ay)
+        for d, (ph_s, ph_f, kk, kw, fs, ff, Fs_c, Ff_c, aper) in enumerate((
+            (phex, pfx, kx, kwx, fsx, ffx, Fsx, Ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, Fsy, Ffy, g.ay)
         )):
-            a_s, a_f, det = face_inverse(ph_s, ph_f, kk)
+            a_s, a_f, det = face_inverse(ph_s, ph_f, kk, kw)
             ustar = us_star if d == 0 else vs_star
             ufst = uf_star if d == 0 else vf_star
             wsx, wsy = op.face_weighted_average(ustar, phie * self._interp_weight, g.ax, g.ay)

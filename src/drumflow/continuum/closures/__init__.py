@@ -14,32 +14,22 @@ Every formula is a float64 Numba ufunc: NumPy-vectorised, and callable with scal
 ``@numba.njit`` cell loops (:mod:`._numba`).
 """
 
-from .base import (
-    DragClosure,
-    NoSlipWall,
-    NoSolidStress,
-    SolidState,
-    SolidStress,
-    SolidStressClosure,
-    SolidStressSum,
-    WallClosure,
-)
-from .registry import CLOSURES, ClosureSet, build_closures, closure_class, closure_names
-from .settings import ContinuumSettings
+from __future__ import annotations
 
-__all__ = [
-    "CLOSURES",
-    "ClosureSet",
-    "ContinuumSettings",
-    "DragClosure",
-    "NoSlipWall",
-    "NoSolidStress",
-    "SolidState",
-    "SolidStress",
-    "SolidStressClosure",
-    "SolidStressSum",
-    "WallClosure",
-    "build_closures",
-    "closure_class",
-    "closure_names",
-]
+import importlib
+
+_LAZY = {
+    **{n: ".base" for n in ("DragClosure", "NoSlipWall", "NoSolidStress", "SolidState", "SolidStress",
+                            "SolidStressClosure", "SolidStressSum", "WallClosure")},
+    **{n: ".registry" for n in ("CLOSURES", "ClosureSet", "build_closures", "closure_class", "closure_names")},
+    "ContinuumSettings": ".settings",
+}
+
+__all__ = sorted(_LAZY)
+
+
+def __getattr__(name):
+    """Names are imported on first use (PEP 562): the settings schema loads without Numba."""
+    if name in _LAZY:
+        return getattr(importlib.import_module(_LAZY[name], __name__), name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 from .base import DragClosure, SolidStressClosure, SolidStressSum, WallClosure
 from .drag import GidaspowBlendedDrag, GidaspowDrag, NoDrag, SchillerNaumannDrag
+from .end_walls import CoulombEndWalls, NoEndWalls
 from .frictional import JohnsonJacksonStress, LinearStress, SchaefferStress
 from .kinetic_theory import KineticTheoryStress
 from .mu_i import MuIStress
@@ -41,6 +42,10 @@ CLOSURES: dict[str, dict[str, tuple[type, str]]] = {
     "wall": {
         "no_slip": (NoSlipWall, "no-slip wall rotating with the drum"),
         "johnson_jackson": (JohnsonJacksonWall, "Johnson-Jackson partial slip + Robin condition on Theta (002 eq 33)"),
+    },
+    "end_walls": {
+        "coulomb": (CoulombEndWalls, "Coulomb friction of the two flat end walls, depth-averaged (Jop et al. 2005)"),
+        "none": (NoEndWalls, "no end-wall friction (an infinitely long drum)"),
     },
 }
 
@@ -72,6 +77,7 @@ class ClosureSet:
     drag: DragClosure
     solid_stress: SolidStressSum
     wall: WallClosure
+    end_walls: object = NoEndWalls()
 
     @property
     def extra_fields(self) -> tuple[str, ...]:
@@ -87,9 +93,10 @@ def _friction_angle_deg(settings, material) -> float:
     return math.degrees(math.atan(0.5 * (material.mu_s + material.mu_d)))
 
 
-def build_closures(settings, material, fluid) -> ClosureSet:
+def build_closures(settings, material, fluid, drum_length_m: float | None = None) -> ClosureSet:
     """The :class:`ClosureSet` of validated ``settings`` (:class:`.settings.ContinuumSettings`) for
-    a :class:`drumflow.materials.Material` and :class:`drumflow.materials.Fluid`."""
+    a :class:`drumflow.materials.Material` and :class:`drumflow.materials.Fluid`; the end-wall
+    friction needs the drum's axial length ``drum_length_m`` (without it: no end-wall friction)."""
     rho_s = material.particle_density_kg_m3
     d = material.particle_diameter_m
     e = settings.restitution_coefficient
@@ -103,7 +110,7 @@ def build_closures(settings, material, fluid) -> ClosureSet:
         i0 = settings.inertial_number_i0
         if i0 is None:
             i0 = getattr(material, "inertial_number_i0", 0.279)
-        phi_c = settings.dilatancy_phi_c if settings.dilatancy_phi_c is not None else settings.phi_min_eq11
+        phi_c = settings.dilatancy_phi_c if settings.dilatancy_phi_c is not None else settings.phi_max_eq11
         main: SolidStressClosure = MuIStress(
             rho_s=rho_s, d=d, mu_s=material.mu_s, mu_d=material.mu_d, i0=i0,
             pressure_model=settings.pressure_model, phi_min=settings.phi_min_eq11,
@@ -145,4 +152,9 @@ def build_closures(settings, material, fluid) -> ClosureSet:
     else:
         wall = NoSlipWall()
 
-    return ClosureSet(drag=drag, solid_stress=SolidStressSum((main, friction)), wall=wall)
+    end_walls = NoEndWalls()
+    if getattr(settings, "end_walls", "none") == "coulomb" and drum_length_m is not None:
+        mu_w = settings.end_wall_friction if settings.end_wall_friction is not None else material.wall_friction
+        end_walls = CoulombEndWalls(friction=mu_w, length=float(drum_length_m))
+
+    return ClosureSet(drag=drag, solid_stress=SolidStressSum((main, friction)), wall=wall, end_walls=end_walls)

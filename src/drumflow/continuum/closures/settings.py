@@ -56,7 +56,7 @@ class ContinuumSettings(BaseModel):
         0.31, gt=0, le=10, description="b of the dilatancy law phi(I) = phi_c / (1 + b I) [-] (unverified default)"
     )
     dilatancy_phi_c: float | None = Field(
-        None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_min_eq11"
+        None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_max_eq11"
     )
     shear_rate_reg_per_s: float = Field(
         1e-3, ge=0, le=10, description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) [1/s]"
@@ -95,6 +95,14 @@ class ContinuumSettings(BaseModel):
     )
 
     # --- walls ----------------------------------------------------------------------------------
+    end_walls: Literal["coulomb", "none"] = Field(
+        "coulomb",
+        description="friction of the drum's flat end walls on the cross-section (Jop et al. 2005 side-wall "
+        "term, docs/models.md): coulomb, or none (an infinitely long drum)",
+    )
+    end_wall_friction: float | None = Field(
+        None, ge=0, le=5, description="grain-end-wall friction coefficient [-]; default: the material's wall_friction"
+    )
     specularity: float = Field(0.1, ge=0, le=1, description="specularity coefficient of 002 eq 33 [-]")
     wall_friction: float | None = Field(
         None, ge=0, le=5, description="particle-wall friction tan(delta) of 002 eq 33 [-]; default: the material's"
@@ -110,6 +118,37 @@ class ContinuumSettings(BaseModel):
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
     output_interval_s: float = Field(0.1, gt=0, description="interval between written fields [s]")
+    initial_motion: Literal["rest", "rigid"] = Field(
+        "rest", description="initial bed: at rest with the wall turning, or turning with the drum as a solid body"
+    )
+
+    # --- run control (the runner, drumflow.continuum.model) ----------------------------------------
+    progress: bool = Field(True, description="show a progress bar on stderr")
+    checkpoint_interval_s: float = Field(1.0, gt=0, le=1e5, description="checkpoints every [s] of simulated time")
+    resume: bool = Field(False, description="continue from the last checkpoint in the result folder")
+    threads: int | None = Field(
+        None, ge=1, le=1024, description="Numba threads; absent = all (the solver's kernels are serial so far)"
+    )
+    steady_window_s: float = Field(
+        1.0, gt=0, le=1e4, description="steady state: window over which angle and kinetic energy must settle [s]"
+    )
+    steady_angle_tol_deg: float = Field(
+        0.5, gt=0, le=45, description="steady state: largest change of the surface angle over the window [deg]"
+    )
+    steady_ke_tol: float = Field(
+        0.05, gt=0, lt=1, description="steady state: largest relative change of the solids' kinetic energy over the window"
+    )
+    stop_at_steady: bool = Field(False, description="stop once steady, after steady_settle_s more")
+    steady_settle_s: float = Field(
+        1.0, ge=0, le=1e4, description="with stop_at_steady: simulated time run on after steady state is detected [s]"
+    )
+    guard_speed_factor: float = Field(
+        10.0, gt=1, le=1e4,
+        description="guard: stop when a solid speed exceeds this times (omega R + sqrt(4 g R)) [-]",
+    )
+    guard_mass_drift: float = Field(
+        1e-6, gt=0, le=1, description="guard: stop when the solid mass drifts by more than this (relative)"
+    )
 
     @model_validator(mode="after")
     def _check(self) -> "ContinuumSettings":

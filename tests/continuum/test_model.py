@@ -1,0 +1,201 @@
+"""The ``continuum`` model runner (drumflow.continuum.model): result folder, resume, guard, schema.
+
+All runs use a tiny mesh (l/R = 1/8: 224 active cells) and 0.2 s of the 001 drum at 10 rpm, with
+closures known to be stable in a turning drum: mu(I) with the 001 eq 11 pressure alone and
+E_r = 0.05 Pa (``pressure_model = "eq11"``, ``e_r_pa = 0.05``). With the default closures
+(eq11_shear, the printed E_r, dilatancy_phi_c = phi_min) the solver currently blows up in a turning
+drum (docs/models.md, "Known limitations"). Progress bars are off.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from drumflow import api
+from drumflow.case import CaseError, build_case
+from drumflow.continuum import model as cm
+from drumflow.continuum.closures.settings import ContinuumSettings
+from drumflow.continuum.solver import ContinuumSolver
+
+STABLE = {"cell_size_over_radius": 0.125, "pressure_model": "eq11", "e_r_pa": 0.05, "duration_s": 0.2,
+          "output_interval_s": 0.05, "checkpoint_interval_s": 0.05, "progress": False}
+
+
+def _case(tmp_path, name="res", **over):
+    cont = dict(STABLE, **over)
+    return build_case({"model": {"kind": "continuum", "continuum": cont},
+                       "output": {"directory": str(tmp_path / name), "dpi": 60}})
+
+
+@pytest.fixture(scope="module")
+def full_run(tmp_path_factory):
+    """One uninterrupted 0.2 s run (shared by the result-folder and resume tests)."""
+    tmp = tmp_path_factory.mktemp("continuum")
+    case = _case(tmp, "full")
+    out = api.run(case)
+    return out
+
+
+def test_result_folder_has_fields_metrics_and_figures(full_run):
+    import xarray as xr
+
+    d = full_run.directory
+    names = {p.name for p in d.iterdir()}
+    assert {"case.toml", "metrics.json", "fields.nc", "report.html", "log.txt", "figures", "checkpoints",
+            "snapshots"} <= names
+    assert not [p for p in d.rglob("*") if ".tmp-" in p.name]
+    assert {p.name for p in (d / "figures").iterdir()} == {"solid_fraction.png", "speed.png",
+                                                          "velocity_profile.png"}
+    with xr.open_dataset(d / "fields.nc") as ds:
+        for v in ("phi_s", "u_s", "v_s", "u_f", "v_f", "p_f", "p_s", "shear_rate", "inertial_number", "mu"):
+            assert ds[v].dims == ("time", "y", "x"), v
+            assert ds[v].attrs["units"], v
+            assert ds[v + "_mean"].dims == ("y", "x"), v
+        np.testing.assert_allclose(ds["time"].values, [0.0, 0.05, 0.1, 0.15, 0.2], atol=1e-12)
+        assert ds["x"].attrs["units"] == "m" and ds["time"].attrs["units"] == "s"
+        assert np.isnan(ds["phi_s"].values[:, 0, 0]).all()          # a corner: outside the drum
+        assert np.isfinite(ds["phi_s"].values[:, 9, 9]).all()       # the centre: inside
+        assert np.nanmax(ds["phi_s"].values) <= 0.635 + 1e-6
+    m = json.loads((d / "metrics.json").read_text())
+    assert m["model"] == "continuum"
+    for key in ("simulated_time_s", "steps", "cells", "cell_size_over_radius", "time_step_mean_s",
+                "wall_time_per_simulated_s", "solid_mass_drift_relative", "steady_state_reached", "fill_realised",
+                "froude", "psi_omega", "wall_time_s",
+                # from the measurement layer (drumflow.analysis on the fields)
+                "angle_of_repose_deg", "regime", "froude_modified"):
+        assert key in m, key
+    assert m["simulated_time_s"] == pytest.approx(0.2)
+    assert m["cells"] == 224 and m["cell_size_over_radius"] == pytest.approx(0.125)
+    assert abs(m["solid_mass_drift_relative"]) < 1e-12
+    assert m["steady_state_reached"] is False and "steady_from_s" not in m
+    assert m["averaged_from_s"] == pytest.approx(0.1)        # never steady: the second half
+    assert abs(m["fill_realised"] - 0.25) < 0.03
+    assert m["angle_of_repose_deg"] > 0                        # the surface rises towards +x
+    log = (d / "log.txt").read_text()
+    assert "mesh l/R = 0.125" in log and "224 active" in log and "realised" in log
+
+
+def _checkpoint(path):
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files if k != "meta"}
+        meta = json.loads(bytes(z["meta"]).decode())
+    return arrays, meta
+
+
+def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkeypatch):
+    """Ctrl-C in the middle of the run writes a checkpoint and re-raises; a resumed run ends
+    bit-identical to the uninterrupted one (solver state, monitors and fields)."""
+    import xarray as xr
+
+    case = _case(tmp_path, "broken")
+    original = ContinuumSolver.step
+    calls = {"n": 0}
+
+    def interrupting(self, dt=None):
+        calls["n"] += 1
+        if calls["n"] == 150:
+            raise KeyboardInterrupt
+        return original(self, dt)
+
+    monkeypatch.setattr(ContinuumSolver, "step", interrupting)
+    with pytest.raises(KeyboardInterrupt):
+        api.run(case)
+    monkeypatch.setattr(ContinuumSolver, "step", original)
+    arrays, meta = _checkpoint(tmp_path / "broken" / "checkpoints" / "checkpoint.npz")
+    assert int(arrays["steps"]) == 149 and 0.05 < float(arrays["time"]) < 0.2
+    assert "interrupted" in (tmp_path / "broken" / "log.txt").read_text()
+
+    from drumflow.cli import with_resume   # what `drumflow run --resume` does
+
+    resumed = api.run(with_resume(case))
+    assert resumed.metrics["simulated_time_s"] == pytest.approx(0.2)
+    a, ma = _checkpoint(full_run.directory / "checkpoints" / "checkpoint.npz")
+    b, mb = _checkpoint(tmp_path / "broken" / "checkpoints" / "checkpoint.npz")
+    assert set(a) == set(b)
+    for k in a:
+        np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+    for k in ("times", "angles", "energies", "n_out", "steady_from_s", "run_steps"):
+        assert ma[k] == mb[k], k
+    broken = tmp_path / "broken" / "fields.nc"
+    with xr.open_dataset(full_run.directory / "fields.nc") as da, xr.open_dataset(broken) as db:
+        for v in da.data_vars:
+            np.testing.assert_array_equal(da[v].values, db[v].values, err_msg=v)
+    assert "resumed from" in (tmp_path / "broken" / "log.txt").read_text()
+
+
+def test_guard_stops_on_nan_and_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
+    case = _case(tmp_path, "nan")
+    original = ContinuumSolver.step
+
+    def poisoned(self, dt=None):
+        used = original(self, dt)
+        if self.state.steps == 20:
+            self.state.us[5, 5] = np.nan
+        return used
+
+    monkeypatch.setattr(ContinuumSolver, "step", poisoned)
+    with pytest.raises(cm.ContinuumRunError, match=r"NaN or infinity in us .*likely cause.*last good checkpoint"):
+        api.run(case)
+    arrays, _ = _checkpoint(tmp_path / "nan" / "checkpoints" / "checkpoint.npz")
+    assert float(arrays["time"]) == 0.0 and np.isfinite(arrays["us"]).all()
+    assert "STOPPED" in (tmp_path / "nan" / "log.txt").read_text()
+
+
+def test_guard_stops_on_mass_drift(tmp_path):
+    case = _case(tmp_path, "drift", guard_mass_drift=1e-30, duration_s=0.05, output_interval_s=0.05)
+    with pytest.raises(cm.ContinuumRunError, match="solid mass drifted"):
+        api.run(case)
+
+
+def test_kinetic_theory_is_refused_with_the_reason(tmp_path):
+    case = _case(tmp_path, "kt", solid_stress="kinetic_theory")
+    with pytest.raises(cm.ContinuumRunError, match="kinetic theory"):
+        cm.run_continuum(case, api.RunLog())
+
+
+def test_schema_fills_model_continuum_and_rejects_bad_values():
+    case = build_case({"model": {"kind": "continuum"}})
+    assert isinstance(case.model.continuum, ContinuumSettings)
+    assert case.model.continuum.progress is True and case.model.continuum.resume is False
+    assert build_case({}).model.continuum is None          # other models carry no continuum table
+    again = build_case(case.to_dict())
+    assert again.model.continuum == case.model.continuum   # resolved case round-trips
+    for bad, field in (({"courant": 2.0}, "model.continuum.courant"),
+                       ({"steady_ke_tol": 0.0}, "model.continuum.steady_ke_tol"),
+                       ({"checkpoint_interval_s": -1}, "model.continuum.checkpoint_interval_s"),
+                       ({"courantt": 0.5}, "model.continuum.courantt")):
+        with pytest.raises(CaseError) as err:
+            build_case({"model": {"kind": "continuum", "continuum": bad}})
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith(field), msg
+
+
+def test_fill_height_and_steady_window():
+    R = 0.075
+    assert cm.segment_surface_height(R, 0.5) == pytest.approx(0.0, abs=1e-12)
+    y = cm.segment_surface_height(R, 0.25)
+    th = math.acos(-y / R)
+    assert R * R * (th - math.sin(th) * math.cos(th)) == pytest.approx(0.25 * math.pi * R * R, rel=1e-12)
+    t = np.arange(0, 3.01, 0.1)
+    ang = 30 * (1 - np.exp(-t / 0.3))
+    ke = 1 - np.exp(-t / 0.3)
+    assert cm.steady_window_start(t[:8], ang[:8], ke[:8], 1.0, 0.5, 0.05) is None   # still rising
+    start = cm.steady_window_start(t, ang, ke, 1.0, 0.5, 0.05)
+    assert start == pytest.approx(2.0)
+    assert cm.steady_window_start(t, np.full_like(t, np.nan), ke, 1.0, 0.5, 0.05) is None
+
+
+def test_stop_at_steady_state(tmp_path):
+    """Loose tolerances make the spin-up 'steady' after a few outputs: the run stops at steady
+    state plus the settle time, records it, and averages from the start of the steady window."""
+    case = _case(tmp_path, "steady", duration_s=2.0, steady_window_s=0.05, steady_angle_tol_deg=45.0,
+                 steady_ke_tol=0.99, stop_at_steady=True, steady_settle_s=0.05)
+    m = api.run(case).metrics
+    assert m["steady_state_reached"] is True and m["stopped_at_steady"] is True
+    assert m["simulated_time_s"] == pytest.approx(m["steady_detected_at_s"] + 0.05)
+    assert m["simulated_time_s"] < 0.5
+    assert m["averaged_from_s"] == pytest.approx(m["steady_from_s"])
