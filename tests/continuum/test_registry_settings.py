@@ -27,7 +27,7 @@ def test_defaults_of_the_settings():
     assert s.pressure_model == "eq11_shear"
     assert s.courant == 0.8
     assert s.cell_size_over_radius == pytest.approx(1 / 37.5)
-    assert (s.phi_min_eq11, s.phi_max_eq11, s.e_r_pa) == (0.57, 0.635, 5e7)
+    assert (s.phi_min_eq11, s.phi_max_eq11, s.e_r_pa) == (0.57, 0.635, 0.05)
     assert (s.jj_fr_pa, s.jj_n, s.jj_p, s.phi_min_friction) == (0.05, 2.0, 5.0, 0.5)
     assert ContinuumSettings(solid_stress="kinetic_theory").frictional == "schaeffer"
     # the resolved settings round-trip (the resolved case is written into every result)

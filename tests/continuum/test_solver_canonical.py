@@ -11,7 +11,7 @@ import pytest
 from drumflow.continuum import ContinuumSettings, build_closures
 from drumflow.continuum.closures import mu_i
 from drumflow.continuum.grid import drum_grid, strip_grid
-from drumflow.continuum.solver import ContinuumSolver
+from drumflow.continuum.solver import ContinuumSolver, SolverOptions
 from drumflow.continuum.walls import WallMotion
 from drumflow.materials import get_fluid, get_material
 
@@ -59,15 +59,18 @@ def _eq11_inverse(p, settings):
     return 0.5 * (lo + hi)
 
 
-def test_settling_column_packs_without_overshoot():
+@pytest.mark.parametrize("implicit", [False, True], ids=["explicit_p_s", "implicit_p_s"])
+def test_settling_column_packs_without_overshoot(implicit):
     """A 4 cm closed column in air, phi = 0.3 in its lower half, falls and packs. eq 11 with
-    E_r = 0.05 Pa (so that the bed packs near phi_max = 0.635 and the bound is tested hard).
-    Answers: phi never exceeds phi_max (nor goes below 0); solid volume conserved to 1e-12; the
-    settled bed's bottom cell is at the packing that carries the overburden,
-    eq11(phi_0) = (rho_s - rho_f) g (M - phi_0 h/2), M the solid volume per unit area."""
+    E_r = 0.05 Pa (so that the bed packs near phi_max = 0.635 and the bound is tested hard), solid
+    pressure explicit and implicit. Answers: phi never exceeds phi_max (nor goes below 0); solid
+    volume conserved to 1e-12; the settled bed's bottom cell is at the packing that carries the
+    overburden, eq11(phi_0) = (rho_s - rho_f) g (M - phi_0 h/2), M the solid volume per unit area;
+    the bed below its surface cell at rest (< 2e-3 m/s; the surface cell keeps a cell velocity of a
+    few mm/s that carries no flux: docs/models.md)."""
     st = ContinuumSettings(e_r_pa=0.05, pressure_model="eq11")
     g = strip_grid(1, 40, 0.001)
-    S = _solver(g, st)
+    S = _solver(g, st, options=SolverOptions(implicit_solid_pressure=implicit))
     S.state.phi = np.where(g.cy < 0.02, 0.3, 0.0)
     m0 = S.state.solid_volume(g)
     peak = 0.0
@@ -82,7 +85,10 @@ def test_settling_column_packs_without_overshoot():
     expect = _eq11_inverse((RHO - AIR.density_kg_m3) * 9.81 * (M - 0.5 * phi0 * g.h), st)
     assert phi0 == pytest.approx(expect, abs=2e-3)
     bed = S.state.phi > 0.5
+    top = np.nonzero(bed[:, 0])[0].max()
+    bed[top, 0] = False
     assert np.hypot(S.state.us, S.state.vs)[bed].max() < 2e-3  # at rest, up to slow creep
+    assert math.hypot(S.state.us[top, 0], S.state.vs[top, 0]) < 1e-2
 
 
 # --- (c) ---------------------------------------------------------------------------------------

@@ -140,7 +140,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     try:
         solver = ContinuumSolver(grid, closures, case.material.particle_density_kg_m3, case.fluid.density_kg_m3,
                                  case.fluid.viscosity_pa_s, gravity=(0.0, -g), walls=WallMotion(omega=omega),
-                                 options=SolverOptions(courant=s.courant))
+                                 options=SolverOptions(courant=s.courant,
+                                                         implicit_solid_pressure=s.solid_pressure_coupling == "implicit"))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))
@@ -272,12 +273,15 @@ def read_checkpoint(path: Path, solver) -> dict:
 
 # ---------------------------------------------------------------------- guard
 def _stiffness_hint(s: ContinuumSettings) -> str:
-    if s.pressure_model == "eq11_shear":
-        return ("likely cause: the explicit solid pressure is too stiff -- with pressure_model = 'eq11_shear' a "
-                "bed at rest sits just above dilatancy_phi_c, where the shear-induced pressure explodes "
-                "(docs/models.md, 'Known limitations'; dilatancy_phi_c = 0.60 or pressure_model = 'eq11' with a "
-                "small e_r_pa is stable), or the Courant number is too high")
-    return ("likely cause: the solid pressure (e_r_pa, eq11 exponents) is too stiff for the explicit update, or the "
+    if s.solid_pressure_coupling == "implicit" and s.e_r_pa > 1e3:
+        return (f"likely cause: e_r_pa = {s.e_r_pa:g} Pa is too stiff for the linearised implicit solid pressure "
+                "(its convex eq 11 overshoots); use solid_pressure_coupling = 'explicit' with it, or a smaller "
+                "e_r_pa (default 0.05), or a smaller courant")
+    if s.pressure_model == "eq11_shear" and s.dilatancy_phi_c is not None and s.dilatancy_phi_c < 0.58:
+        return (f"likely cause: dilatancy_phi_c = {s.dilatancy_phi_c:g} lies at or below the packing of a bed at "
+                "rest, where the floored gap makes the shear-induced pressure explode (leave it at its default, "
+                "phi_max_eq11), or the Courant number is too high")
+    return ("likely cause: the solid pressure (e_r_pa, eq11 exponents) is too stiff for the time step, or the "
             "Courant number is too high; try a smaller e_r_pa or courant")
 
 

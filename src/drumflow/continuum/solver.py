@@ -71,6 +71,10 @@ class SolverOptions:
     acoustic_courant: float = 0.5  # c dt / h of the solid-pressure waves (stability: < 0.707)
     slave_alpha: float = 0.0  # cut cells below this volume fraction are slaved to their faces (off)
     face_memory: float = 0.5  # m of the face momentum interpolation (0: plain Rhie-Chow)
+    implicit_solid_pressure: bool = True  # linearised backward-Euler solid pressure
+    shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
+    rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap)
+    acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
 
 
 class ContinuumSolver:
@@ -105,6 +109,10 @@ class ContinuumSolver:
             phi_max = min((getattr(t, "phi_max", 1.0) for t in self.stress.terms), default=0.635)
         self.phi_max = float(phi_max)
         self.opt = options or SolverOptions()
+        d = getattr(self.stress.terms[0], "d", None) if self.stress.terms else None
+        gmag = float(np.hypot(*self.g))
+        self.shear_rate_cap = (self.opt.shear_rate_cap_factor * np.sqrt(gmag / d)
+                               if d and gmag > 0 and self.opt.shear_rate_cap_factor > 0 else np.inf)
         self.index = -np.ones(grid.shape, dtype=np.int64)
         act = grid.active
         self.index[act] = np.arange(int(act.sum()))
@@ -225,7 +233,12 @@ class ContinuumSolver:
         w = np.maximum(self.state.phi, self.opt.phi_res)
         ux, uy = op.gradient(u, g.ax, g.ay, g.alpha, g.h, g.wall_area, g.wall_nx, g.wall_ny, wu, w)
         vx, vy = op.gradient(v, g.ax, g.ay, g.alpha, g.h, g.wall_area, g.wall_nx, g.wall_ny, wv, w)
-        return np.where(g.active, shear_rate_ufunc(ux, uy, vx, vy), 0.0)
+        gam = np.where(g.active, shear_rate_ufunc(ux, uy, vx, vy), 0.0)
+        if self.opt.shear_rate_cap_factor > 0:
+            # granular shear rates scale with sqrt(g/d); a Green-Gauss gradient in a sliver cut cell
+            # can be orders above (velocities of a nearly empty neighbour over a tiny volume)
+            gam = np.minimum(gam, self.shear_rate_cap)
+        return gam
 
     def _stress(self, phi, gamma):
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
@@ -263,13 +276,16 @@ class ContinuumSolver:
         with np.errstate(divide="ignore", invalid="ignore"):
             zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
             ratio = np.where(zeta > 0, self.rho_s * np.maximum(s.phi, o.phi_cfl) * g.h * g.h / (4.0 * zeta), np.inf)
-        dt = min(o.dt_max, float(ratio.min(initial=np.inf)))
+        dt = min(o.dt_max, float(ratio.min(initial=np.inf))) if o.rate_pressure_dt_limit else o.dt_max
         if umax > 0:
             dt = min(dt, o.courant * g.h / umax)
         if cmax > 0:
             # explicit solid pressure: a wave that the semi-implicit (symplectic) update resolves
-            # only for c dt/h < 1/sqrt(2) in 2D
-            dt = min(dt, o.acoustic_courant * g.h / (umax + cmax))
+            # only for c dt/h < 1/sqrt(2) in 2D; the implicit (linearised) one is stable beyond, but
+            # its linearisation of a convex p_s(phi) holds only while a step compresses a cell by
+            # a fraction of its distance to phi_min: a few cells per wave passage
+            c_ac = o.acoustic_courant_implicit if o.implicit_solid_pressure else o.acoustic_courant
+            dt = min(dt, c_ac * g.h / (umax + cmax))
         return dt
 
     def step(self, dt: float | None = None) -> float:
@@ -370,6 +386,7 @@ class ContinuumSolver:
             return a_s, a_f, det
 
         out = {}
+        cpress = {}
         for d, (ph_s, ph_f, kk, kw, fs, ff, Fs_c, Ff_c, aper) in enumerate((
             (phex, pfx, kx, kwx, fsx, ffx, Fsx, Ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, Fsy, Ffy, g.ay)
         )):
@@ -400,6 +417,7 @@ class ContinuumSolver:
             cf = (kk * ph_t + a_s * ph_f) / det
             beta = ph_t * cs + ph_f * cf
             open_ = aper > 0
+            cpress[d] = np.where(open_, a_f / det, 0.0)  # solid face velocity per unit face force
             out[d] = (np.where(open_, Us, 0.0), np.where(open_, Uf, 0.0), np.where(open_, cs, 0.0),
                       np.where(open_, cf, 0.0), np.where(open_, beta, 0.0))
         Usx, Ufx, csx, cfx, bx = out[0]
@@ -444,12 +462,65 @@ class ContinuumSolver:
             s.usx, s.usy = Usx, Usy
 
         # --- solid fraction -----------------------------------------------------------------------
-        s.phi, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, h, dt, g.volume, g.group,
-                                             self.phi_max, o.limited)
+        phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, h, dt, g.volume, g.group,
+                                               self.phi_max, o.limited)
+        if o.implicit_solid_pressure:
+            phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
+        s.phi = phi_adv
         s.time += dt
         s.steps += 1
         self.last_dt = dt
         return dt
+
+    def _implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy):
+        """Linearised backward-Euler solid pressure: the solid flux answers the NEW pressure
+        ``p_s(phi^n) + (dp_s/dphi)(phi^{n+1} - phi^n)``; the old-pressure part is already in the
+        explicit update ``phi_adv``, the rest is a diffusion of the increment,
+        ``(V + dt L_D) dphi = V (phi_adv - phi^n)``, ``L_D`` the graph Laplacian of the face
+        coefficients ``D_f = a_f phi_f c_f (dp_s/dphi)_f`` (``c_f`` the solid face velocity per unit
+        face force, ``(dp_s/dphi)_f`` the smaller of the two cells': no coupling into a cell without
+        stiffness, e.g. across the free surface). Conservative (rows of ``L_D`` sum to 0) and
+        unconditionally stable: no acoustic time-step limit (OpenFOAM's implicit phase pressure).
+        The solid face and cell velocities get the matching correction, and the fluid the opposite
+        volume flux, so the mixture flux stays divergence free."""
+        s, g = self.state, self.grid
+        act = g.active
+        h = g.h
+        eps = 1e-7
+        p0 = self.pressure_of(phi, s.shear_rate)
+        p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), s.shear_rate)
+        stiff = np.where(act, np.maximum(p1 - p0, 0.0) / eps, 0.0)
+        ny, nx = phi.shape
+        sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
+        sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
+        Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
+        Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
+        if not (Dx.any() or Dy.any()):
+            return phi_adv
+        V = np.where(act, g.volume, 1.0)
+        r, c, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
+        L = sp.coo_matrix((v, (r, c)), shape=(self.n, self.n)).tocsr()
+        A = L * dt + sp.diags(V[act])
+        incr = np.zeros(g.shape)
+        incr[act] = spla.spsolve(A.tocsc(), (V * (phi_adv - phi))[act])
+        # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
+        gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
+        dUx = -cpx * sx * gx
+        dUy = -cpy * sy * gy
+        s.usx = s.usx + dUx
+        s.usy = s.usy + dUy
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fx = np.where(pfx > 0, phx / np.where(pfx > 0, pfx, 1.0), 0.0)
+            fy = np.where(pfy > 0, phy / np.where(pfy > 0, pfy, 1.0), 0.0)
+        s.ufx = s.ufx - fx * dUx
+        s.ufy = s.ufy - fy * dUy
+        cu, cv = op.face_to_cell(dUx, dUy, g.ax, g.ay, g.alpha)
+        fu, fv = op.face_to_cell(fx * dUx, fy * dUy, g.ax, g.ay, g.alpha)
+        s.us = np.where(act, s.us + cu, 0.0)
+        s.vs = np.where(act, s.vs + cv, 0.0)
+        s.uf = np.where(act, s.uf - fu, 0.0)
+        s.vf = np.where(act, s.vf - fv, 0.0)
+        return np.where(act, phi + incr, 0.0)
 
     def run(self, duration: float, max_steps: int = 10**7, callback=None) -> Fields:
         """Advance by ``duration`` [s] (the last step shortened to land on it); ``callback(solver)``

@@ -66,76 +66,178 @@ def _wall_contact(nlaw, tlaw, rlaw, nx, ny, nz, delta, ai, m, vel, omg, i, vwx, 
     return wfx, wfy, wfz, -li * cx + qx, -li * cy + qy, -li * cz + qz, qz
 
 
-@njit(cache=True, fastmath=False, parallel=True, error_model="numpy")
-def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                   row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                   wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio, wall_torque,
-                   inv_mass, inv_inertia, half_dt):
-    """Contact forces and torques at time t; ``dt_hist`` the spring increment time (0: no update).
-    With half_dt > 0 the closing half kick v += half_dt F/m, w += half_dt T/I is fused into the
-    gather loop (one pass less over the particles). ``lifters`` (literal 0/1) compiles the lifter
-    contacts in or out; their tangential springs live in ``lifter_history`` (row n_lifters i + l)."""
-    literally(nlaw)
-    literally(tlaw)
-    literally(rlaw)
-    literally(end_mode)
-    literally(lifters)
-    n = pos.shape[0]
-    length = geom[G_LENGTH]
-    # ---- pairs: one slot each
-    for i in prange(n):
-        ai = rad[i]
-        worst = overlap_ratio[i]
-        for k in range(row_start[i], row_start[i + 1]):
-            j = partner[k]
-            aj = rad[j]
-            dx = pos[i, 0] - pos[j, 0]
-            dy = pos[i, 1] - pos[j, 1]
-            dz = pos[i, 2] - pos[j, 2]
-            if end_mode == PERIODIC:
-                dz -= length * np.floor(dz / length + 0.5)
-            r2 = dx * dx + dy * dy + dz * dz
-            rs = ai + aj
-            if r2 >= rs * rs:
-                if active[k]:
-                    active[k] = 0
-                    for w in range(history.shape[1]):
-                        history[k, w] = 0.0
-                continue
-            active[k] = 1
-            r = math.sqrt(r2)
-            delta = rs - r
-            inv_r = 1.0 / r
-            nx = dx * inv_r
-            ny = dy * inv_r
-            nz = dz * inv_r
-            li = ai - 0.5 * delta
-            lj = aj - 0.5 * delta
-            m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
-            r_eff = ai * aj / rs
-            fx, fy, fz, cx, cy, cz, qx, qy, qz, fn_el = contact_force(
-                nlaw, tlaw, rlaw, nx, ny, nz, delta, r_eff, m_eff, li, lj,
-                vel[i, 0] - vel[j, 0], vel[i, 1] - vel[j, 1], vel[i, 2] - vel[j, 2],
-                li * omg[i, 0] + lj * omg[j, 0], li * omg[i, 1] + lj * omg[j, 1], li * omg[i, 2] + lj * omg[j, 2],
-                omg[i, 0] - omg[j, 0], omg[i, 1] - omg[j, 1], omg[i, 2] - omg[j, 2],
-                history, k, P_pp, dt_hist)
-            pair_buffer[k, 0] = fx
-            pair_buffer[k, 1] = fy
-            pair_buffer[k, 2] = fz
-            pair_buffer[k, 3] = -li * cx + qx
-            pair_buffer[k, 4] = -li * cy + qy
-            pair_buffer[k, 5] = -li * cz + qz
-            pair_buffer[k, 6] = -lj * cx - qx
-            pair_buffer[k, 7] = -lj * cy - qy
-            pair_buffer[k, 8] = -lj * cz - qz
-            ratio = delta / min(ai, aj)
-            if ratio > worst:
-                worst = ratio
-        overlap_ratio[i] = worst
-    # ---- gather + walls + gravity: one particle per iteration
-    omega = geom[G_OMEGA]
-    radius = geom[G_RADIUS]
-    gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _pair_delta(end_mode, pos, rad, i, j, ai, length):
+    """Separation (dx, dy, dz), its square and the contact distance a_i + a_j of pair (i, j)."""
+    dx = pos[i, 0] - pos[j, 0]
+    dy = pos[i, 1] - pos[j, 1]
+    dz = pos[i, 2] - pos[j, 2]
+    if end_mode == PERIODIC:
+        dz -= length * np.floor(dz / length + 0.5)
+    return dx, dy, dz, dx * dx + dy * dy + dz * dz, ai + rad[j]
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length, touching):
+    """Row i's pairs in contact, written to ``touching[:count]`` (branch-free: about a third of the
+    listed pairs touch, in no predictable pattern); pairs that stopped touching have their history
+    cleared. Returns count."""
+    m = 0
+    for k in range(row_start[i], row_start[i + 1]):
+        dx, dy, dz, r2, rs = _pair_delta(end_mode, pos, rad, i, partner[k], ai, length)
+        now = np.uint8(1) if r2 < rs * rs else np.uint8(0)
+        if active[k] > now:  # contact just ended (rare)
+            for w in range(history.shape[1]):
+                history[k, w] = 0.0
+        active[k] = now
+        touching[m] = k
+        m += now
+    return m
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _pair_contact(nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, j, k, ai, history, P_pp,
+                  dt_hist, length):
+    """Force on i and the torques on i and j of the touching pair k = (i, j), and its overlap ratio."""
+    dx, dy, dz, r2, rs = _pair_delta(end_mode, pos, rad, i, j, ai, length)
+    aj = rad[j]
+    r = math.sqrt(r2)
+    delta = rs - r
+    inv_r = 1.0 / r
+    nx = dx * inv_r
+    ny = dy * inv_r
+    nz = dz * inv_r
+    li = ai - 0.5 * delta
+    lj = aj - 0.5 * delta
+    m_eff = mass[i] * mass[j] / (mass[i] + mass[j])
+    r_eff = ai * aj / rs
+    fx, fy, fz, cx, cy, cz, qx, qy, qz, fn_el = contact_force(
+        nlaw, tlaw, rlaw, nx, ny, nz, delta, r_eff, m_eff, li, lj,
+        vel[i, 0] - vel[j, 0], vel[i, 1] - vel[j, 1], vel[i, 2] - vel[j, 2],
+        li * omg[i, 0] + lj * omg[j, 0], li * omg[i, 1] + lj * omg[j, 1], li * omg[i, 2] + lj * omg[j, 2],
+        omg[i, 0] - omg[j, 0], omg[i, 1] - omg[j, 1], omg[i, 2] - omg[j, 2],
+        history, k, P_pp, dt_hist)
+    return (fx, fy, fz, -li * cx + qx, -li * cy + qy, -li * cz + qz, -lj * cx - qx, -lj * cy - qy,
+            -lj * cz - qz, delta / min(ai, aj))
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _max_row(row_start):
+    longest = 0
+    for i in range(row_start.shape[0] - 1):
+        if row_start[i + 1] - row_start[i] > longest:
+            longest = row_start[i + 1] - row_start[i]
+    return longest
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, vel, omg, rad, mass, force,
+                    torque, wall_history, lifter_history, P_pw, geom, dt_hist, overlap_ratio, wall_torque,
+                    inv_mass, inv_inertia, half_dt, n_lift, wp):
+    """Particle i's wall contacts added to its pair sums ``sums`` (fx, fy, fz, tx, ty, tz), the totals
+    stored, the closing half kick (half_dt > 0). ``wp``: (omega, radius, length, lift_h, lift_ht, cw,
+    sw, lift_far). (At most 30 arguments: a longer call is compiled as a *args call, which Numba
+    cannot inline.)"""
+    fx, fy, fz, tx, ty, tz = sums
+    omega, radius, length, lift_h, lift_ht, cw, sw, lift_far = wp
+    m = mass[i]
+    ai = rad[i]
+    x = pos[i, 0]
+    y = pos[i, 1]
+    z = pos[i, 2]
+    drum_tz = 0.0
+    # cylinder wall (rotating with the drum)
+    delta, nx, ny, px, py, vwx, vwy = cylinder_contact(x, y, ai, radius, omega)
+    kw = N_WALLS * i
+    if delta > 0.0:
+        wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
+            nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, vwx, vwy, omega,
+            wall_history, kw, P_pw, dt_hist)
+        fx += wfx
+        fy += wfy
+        fz += wfz
+        tx += wtx
+        ty += wty
+        tz += wtz
+        drum_tz -= px * wfy - py * wfx + qz
+        if delta / ai > worst:
+            worst = delta / ai
+    else:
+        for w in range(wall_history.shape[1]):
+            wall_history[kw, w] = 0.0
+    if end_mode != PERIODIC:
+        w_omega = omega if end_mode == ROTATING else 0.0
+        for side in range(2):
+            kw = N_WALLS * i + 1 + side
+            if side == 0:
+                delta = ai - z
+                nz = 1.0
+            else:
+                delta = z + ai - length
+                nz = -1.0
+            if delta > 0.0:
+                wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
+                    nlaw, tlaw, rlaw, 0.0, 0.0, nz, delta, ai, m, vel, omg, i,
+                    -w_omega * y, w_omega * x, w_omega, wall_history, kw, P_pw, dt_hist)
+                fx += wfx
+                fy += wfy
+                fz += wfz
+                tx += wtx
+                ty += wty
+                tz += wtz
+                if end_mode == ROTATING:
+                    drum_tz -= x * wfy - y * wfx + qz
+                if delta / ai > worst:
+                    worst = delta / ai
+            else:
+                for w in range(wall_history.shape[1]):
+                    wall_history[kw, w] = 0.0
+    if lifters:
+        far = lift_far - ai
+        if far <= 0.0 or x * x + y * y >= far * far:
+            for li_ in range(n_lift):
+                kl = n_lift * i + li_
+                cb = geom[G_LIFT0 + 2 * li_]
+                sb = geom[G_LIFT0 + 2 * li_ + 1]
+                delta, nx, ny, px, py = lifter_contact(x, y, ai, radius, lift_h, lift_ht,
+                                                       cb * cw - sb * sw, sb * cw + cb * sw)
+                if delta > 0.0:
+                    wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
+                        nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, -omega * py,
+                        omega * px, omega, lifter_history, kl, P_pw, dt_hist)
+                    fx += wfx
+                    fy += wfy
+                    fz += wfz
+                    tx += wtx
+                    ty += wty
+                    tz += wtz
+                    drum_tz -= px * wfy - py * wfx + qz
+                    if delta / ai > worst:
+                        worst = delta / ai
+                else:
+                    for w in range(lifter_history.shape[1]):
+                        lifter_history[kl, w] = 0.0
+    overlap_ratio[i] = worst
+    wall_torque[i] = drum_tz
+    force[i, 0] = fx
+    force[i, 1] = fy
+    force[i, 2] = fz
+    torque[i, 0] = tx
+    torque[i, 1] = ty
+    torque[i, 2] = tz
+    if half_dt > 0.0:
+        a = half_dt * inv_mass[i]
+        b = half_dt * inv_inertia[i]
+        vel[i, 0] += a * fx
+        vel[i, 1] += a * fy
+        vel[i, 2] += a * fz
+        omg[i, 0] += b * tx
+        omg[i, 1] += b * ty
+        omg[i, 2] += b * tz
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _lifter_setup(lifters, geom, t, omega, radius):
     n_lift = 0
     lift_h = 0.0
     lift_ht = 0.0
@@ -151,6 +253,67 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass
         # particles with r below this never touch a plate (margin: the skin, far more than a step's
         # displacement, so a contact's history is always cleared on the way in)
         lift_far = radius - lift_h - geom[G_SKIN]
+    return n_lift, lift_h, lift_ht, cw, sw, lift_far
+
+
+#: rows per parallel chunk of the pair loop (each chunk has its own contact scratch)
+ROW_CHUNK = 256
+
+
+@njit(cache=True, fastmath=False, parallel=True, error_model="numpy")
+def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                   row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                   wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio, wall_torque,
+                   inv_mass, inv_inertia, half_dt):
+    """Contact forces and torques at time t; ``dt_hist`` the spring increment time (0: no update).
+    With half_dt > 0 the closing half kick v += half_dt F/m, w += half_dt T/I is fused into the
+    gather loop (one pass less over the particles). ``lifters`` (literal 0/1) compiles the lifter
+    contacts in or out; their tangential springs live in ``lifter_history`` (row n_lifters i + l).
+
+    Parallel form: the pair loop fills the pair slots, the gather sums, per particle, gravity, then
+    its reverse row (pairs where it is the partner, by increasing first index), then its own row,
+    then the walls -- exactly the order in which :func:`compute_forces_serial` accumulates, so both
+    give the same bits."""
+    literally(nlaw)
+    literally(tlaw)
+    literally(rlaw)
+    literally(end_mode)
+    literally(lifters)
+    n = pos.shape[0]
+    length = geom[G_LENGTH]
+    longest = _max_row(row_start)
+    # ---- pairs: one slot each
+    nchunk = (n + ROW_CHUNK - 1) // ROW_CHUNK
+    for c in prange(nchunk):
+        touching = np.empty(longest, np.int64)
+        for i in range(c * ROW_CHUNK, min(n, (c + 1) * ROW_CHUNK)):
+            ai = rad[i]
+            worst = overlap_ratio[i]
+            count = _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length,
+                                    touching)
+            for q in range(count):
+                k = touching[q]
+                (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, ratio) = _pair_contact(
+                    nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, partner[k], k, ai, history,
+                    P_pp, dt_hist, length)
+                pair_buffer[k, 0] = fx
+                pair_buffer[k, 1] = fy
+                pair_buffer[k, 2] = fz
+                pair_buffer[k, 3] = tix
+                pair_buffer[k, 4] = tiy
+                pair_buffer[k, 5] = tiz
+                pair_buffer[k, 6] = tjx
+                pair_buffer[k, 7] = tjy
+                pair_buffer[k, 8] = tjz
+                if ratio > worst:
+                    worst = ratio
+            overlap_ratio[i] = worst
+    # ---- gather + walls + gravity: one particle per iteration
+    omega = geom[G_OMEGA]
+    radius = geom[G_RADIUS]
+    gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
+    n_lift, lift_h, lift_ht, cw, sw, lift_far = _lifter_setup(lifters, geom, t, omega, radius)
+    wp = (omega, radius, length, lift_h, lift_ht, cw, sw, lift_far)
     for i in prange(n):
         m = mass[i]
         fx = m * gx
@@ -159,14 +322,6 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass
         tx = 0.0
         ty = 0.0
         tz = 0.0
-        for k in range(row_start[i], row_start[i + 1]):
-            if active[k]:
-                fx += pair_buffer[k, 0]
-                fy += pair_buffer[k, 1]
-                fz += pair_buffer[k, 2]
-                tx += pair_buffer[k, 3]
-                ty += pair_buffer[k, 4]
-                tz += pair_buffer[k, 5]
         for q in range(rev_start[i], rev_start[i + 1]):
             k = rev_pair[q]
             if active[k]:
@@ -176,100 +331,87 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass
                 tx += pair_buffer[k, 6]
                 ty += pair_buffer[k, 7]
                 tz += pair_buffer[k, 8]
+        for k in range(row_start[i], row_start[i + 1]):
+            if active[k]:
+                fx += pair_buffer[k, 0]
+                fy += pair_buffer[k, 1]
+                fz += pair_buffer[k, 2]
+                tx += pair_buffer[k, 3]
+                ty += pair_buffer[k, 4]
+                tz += pair_buffer[k, 5]
+        _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, (fx, fy, fz, tx, ty, tz), overlap_ratio[i],
+                        pos, vel, omg, rad, mass, force, torque, wall_history, lifter_history, P_pw, geom,
+                        dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, half_dt, n_lift, wp)
+    return 0
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                          row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                          wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio,
+                          wall_torque, inv_mass, inv_inertia, half_dt):
+    """:func:`compute_forces` on one thread, bit for bit, in one pass and with no pair slots.
+
+    Rows are taken in increasing i and each pair adds its force and torques straight into both
+    particles. Particle p then receives, after gravity, the pairs of the rows i < p where it is the
+    partner (increasing i: its reverse row), then its own row (rows i > p hold only partners > i) --
+    the parallel gather's order. After row p nothing more reaches p, so its walls, totals and closing
+    half kick follow at once (no later pair reads its velocity: rows i > p never list p)."""
+    literally(nlaw)
+    literally(tlaw)
+    literally(rlaw)
+    literally(end_mode)
+    literally(lifters)
+    n = pos.shape[0]
+    length = geom[G_LENGTH]
+    omega = geom[G_OMEGA]
+    radius = geom[G_RADIUS]
+    gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
+    n_lift, lift_h, lift_ht, cw, sw, lift_far = _lifter_setup(lifters, geom, t, omega, radius)
+    wp = (omega, radius, length, lift_h, lift_ht, cw, sw, lift_far)
+    for i in range(n):
+        m = mass[i]
+        force[i, 0] = m * gx
+        force[i, 1] = m * gy
+        force[i, 2] = m * gz
+        torque[i, 0] = 0.0
+        torque[i, 1] = 0.0
+        torque[i, 2] = 0.0
+    touching = np.empty(_max_row(row_start), np.int64)
+    for i in range(n):
         ai = rad[i]
-        x = pos[i, 0]
-        y = pos[i, 1]
-        z = pos[i, 2]
-        drum_tz = 0.0
         worst = overlap_ratio[i]
-        # cylinder wall (rotating with the drum)
-        delta, nx, ny, px, py, vwx, vwy = cylinder_contact(x, y, ai, radius, omega)
-        kw = N_WALLS * i
-        if delta > 0.0:
-            wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
-                nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, vwx, vwy, omega,
-                wall_history, kw, P_pw, dt_hist)
-            fx += wfx
-            fy += wfy
-            fz += wfz
-            tx += wtx
-            ty += wty
-            tz += wtz
-            drum_tz -= px * wfy - py * wfx + qz
-            if delta / ai > worst:
-                worst = delta / ai
-        else:
-            for w in range(wall_history.shape[1]):
-                wall_history[kw, w] = 0.0
-        if end_mode != PERIODIC:
-            w_omega = omega if end_mode == ROTATING else 0.0
-            for side in range(2):
-                kw = N_WALLS * i + 1 + side
-                if side == 0:
-                    delta = ai - z
-                    nz = 1.0
-                else:
-                    delta = z + ai - length
-                    nz = -1.0
-                if delta > 0.0:
-                    wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
-                        nlaw, tlaw, rlaw, 0.0, 0.0, nz, delta, ai, m, vel, omg, i,
-                        -w_omega * y, w_omega * x, w_omega, wall_history, kw, P_pw, dt_hist)
-                    fx += wfx
-                    fy += wfy
-                    fz += wfz
-                    tx += wtx
-                    ty += wty
-                    tz += wtz
-                    if end_mode == ROTATING:
-                        drum_tz -= x * wfy - y * wfx + qz
-                    if delta / ai > worst:
-                        worst = delta / ai
-                else:
-                    for w in range(wall_history.shape[1]):
-                        wall_history[kw, w] = 0.0
-        if lifters:
-            far = lift_far - ai
-            if far <= 0.0 or x * x + y * y >= far * far:
-                for li_ in range(n_lift):
-                    kl = n_lift * i + li_
-                    cb = geom[G_LIFT0 + 2 * li_]
-                    sb = geom[G_LIFT0 + 2 * li_ + 1]
-                    delta, nx, ny, px, py = lifter_contact(x, y, ai, radius, lift_h, lift_ht,
-                                                           cb * cw - sb * sw, sb * cw + cb * sw)
-                    if delta > 0.0:
-                        wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
-                            nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, -omega * py,
-                            omega * px, omega, lifter_history, kl, P_pw, dt_hist)
-                        fx += wfx
-                        fy += wfy
-                        fz += wfz
-                        tx += wtx
-                        ty += wty
-                        tz += wtz
-                        drum_tz -= px * wfy - py * wfx + qz
-                        if delta / ai > worst:
-                            worst = delta / ai
-                    else:
-                        for w in range(lifter_history.shape[1]):
-                            lifter_history[kl, w] = 0.0
-        overlap_ratio[i] = worst
-        wall_torque[i] = drum_tz
-        force[i, 0] = fx
-        force[i, 1] = fy
-        force[i, 2] = fz
-        torque[i, 0] = tx
-        torque[i, 1] = ty
-        torque[i, 2] = tz
-        if half_dt > 0.0:
-            a = half_dt * inv_mass[i]
-            b = half_dt * inv_inertia[i]
-            vel[i, 0] += a * fx
-            vel[i, 1] += a * fy
-            vel[i, 2] += a * fz
-            omg[i, 0] += b * tx
-            omg[i, 1] += b * ty
-            omg[i, 2] += b * tz
+        fx = force[i, 0]
+        fy = force[i, 1]
+        fz = force[i, 2]
+        tx = torque[i, 0]
+        ty = torque[i, 1]
+        tz = torque[i, 2]
+        count = _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length,
+                                touching)
+        for q in range(count):
+            k = touching[q]
+            j = partner[k]
+            (pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz, ratio) = _pair_contact(
+                nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, j, k, ai, history, P_pp, dt_hist,
+                length)
+            fx += pfx
+            fy += pfy
+            fz += pfz
+            tx += tix
+            ty += tiy
+            tz += tiz
+            force[j, 0] -= pfx
+            force[j, 1] -= pfy
+            force[j, 2] -= pfz
+            torque[j, 0] += tjx
+            torque[j, 1] += tjy
+            torque[j, 2] += tjz
+            if ratio > worst:
+                worst = ratio
+        _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, (fx, fy, fz, tx, ty, tz), worst,
+                        pos, vel, omg, rad, mass, force, torque, wall_history, lifter_history, P_pw, geom,
+                        dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, half_dt, n_lift, wp)
     return 0
 
 
@@ -302,8 +444,10 @@ def _kick_drift(pos, vel, omg, force, torque, inv_mass, inv_inertia, dt, x_ref, 
 @njit(cache=True, fastmath=False, error_model="numpy")
 def advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia, force,
             torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
-            lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
+            lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum,
+            serial):
     """Run up to ``nsteps`` whole steps from time t0. Returns (steps done, time, needs_rebuild).
+    ``serial`` (one thread): the fused one-pass force kernel, the same bits as the parallel one.
 
     When a drift moves a particle more than skin/2 from ``x_ref`` it returns with needs_rebuild = 1
     *inside* that step (after the drift, before the forces); the caller rebuilds and calls again with
@@ -329,10 +473,16 @@ def advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_m
             if worst > limit:
                 return s, t, 1
         mid_step = 0
-        compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                       row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                       wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
-                       inv_mass, inv_inertia, 0.5 * dt)
+        if serial:
+            compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                                  row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                                  wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio,
+                                  wall_torque, inv_mass, inv_inertia, 0.5 * dt)
+        else:
+            compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                           row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                           wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
+                           inv_mass, inv_inertia, 0.5 * dt)
         tq = 0.0
         for i in range(n):
             tq += wall_torque[i]
@@ -357,16 +507,21 @@ def step_functions(nlaw: int, tlaw: int, rlaw: int, end_mode: int, lifters: int 
     @njit(fastmath=False)
     def advance_entry(pos, vel, omg, rad, mass, inv_mass, inv_inertia, force, torque, row_start, partner,
                       rev_start, rev_pair, history, active, pair_buffer, wall_history, lifter_history, P_pp,
-                      P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
+                      P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum, serial):
         return advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia,
                        force, torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
                        wall_history, lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio,
-                       wall_torque, torque_sum)
+                       wall_torque, torque_sum, serial)
 
     @njit(fastmath=False)
     def forces_entry(pos, vel, omg, rad, mass, force, torque, row_start, partner, rev_start, rev_pair,
                      history, active, pair_buffer, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
-                     overlap_ratio, wall_torque, inv_mass, inv_inertia):
+                     overlap_ratio, wall_torque, inv_mass, inv_inertia, serial):
+        if serial:
+            return compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force,
+                                         torque, row_start, partner, rev_start, rev_pair, history, active,
+                                         pair_buffer, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
+                                         overlap_ratio, wall_torque, inv_mass, inv_inertia, 0.0)
         return compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
                               row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
                               lifter_history, P_pp,
@@ -539,7 +694,7 @@ class Engine:
                        self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
                        self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw,
                        self.geom, self.time, dt_hist, self.overlap_ratio, self.wall_torque, st.inv_mass,
-                       st.inv_inertia)
+                       st.inv_inertia, numba.get_num_threads() == 1)
 
     def _lifter_history(self) -> np.ndarray:
         """The lifter springs, (lifter_count n, width), resized (zeros) when the configuration's count
@@ -577,7 +732,7 @@ class Engine:
                 self.torque, self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
                 self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw, self.geom,
                 self.time, nsteps - done, self._mid_step, self.x_ref, self.disp2, self.overlap_ratio,
-                self.wall_torque, torque_sum)
+                self.wall_torque, torque_sum, numba.get_num_threads() == 1)
             done += s
             self.step += s
             self.time = t

@@ -49,7 +49,12 @@ class ContinuumSettings(BaseModel):
     )
     phi_min_eq11: float = Field(0.57, gt=0, lt=1, description="phi_min of 001 eq 11 [-]")
     phi_max_eq11: float = Field(0.635, gt=0, lt=1, description="phi_max of 001 eq 11 [-]")
-    e_r_pa: float = Field(0.05e9, gt=0, description="E_r of 001 eq 11 [Pa] (printed 0.05 GPa)")
+    e_r_pa: float = Field(
+        0.05, gt=0,
+        description="E_r of 001 eq 11 [Pa]: 0.05 Pa (a bed at rest packs at 0.60-0.61, 001 measured 0.618); the "
+        "printed 0.05 GPa (5e7) keeps every bed at 0.5702 and needs solid_pressure_coupling = 'explicit' "
+        "(docs/models.md)",
+    )
     eq11_exponent_0: float = Field(3.0, gt=0, description="eta_0 of 001 eq 11 [-]")
     eq11_exponent_1: float = Field(5.0, gt=0, description="eta_1 of 001 eq 11 [-]")
     dilatancy_b: float = Field(
@@ -114,6 +119,11 @@ class ContinuumSettings(BaseModel):
     # --- mesh, time, output ---------------------------------------------------------------------
     cell_size_over_radius: float = Field(
         1.0 / 37.5, gt=0, le=0.5, description="mesh size l/R (001's converged mesh: 1/37.5)"
+    )
+    solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
+        "implicit",
+        description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
+        "limit) or explicit (c dt/h < 0.5; the stable choice for a very stiff E_r such as the printed 5e7 Pa)",
     )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
