@@ -90,7 +90,15 @@ def run(
             resolved = with_resume(resolved)
     except CaseError as exc:
         _fail(str(exc))
-    output = api.run(resolved, out)
+    from .dem.fill import FillError
+    from .result import RunStopped
+
+    try:
+        output = api.run(resolved, out)
+    except FillError as exc:  # the charge cannot be placed: an input problem, found at set-up
+        _fail(str(exc))
+    except RunStopped as exc:
+        _fail(str(exc), code=1)
     metrics = output.metrics
     typer.echo(f"model {metrics['model']}: regime {metrics.get('regime', '?')}", err=False)
     for key in ("angle_of_repose_deg", "flowing_depth_m", "surface_velocity_max_m_s"):

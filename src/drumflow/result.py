@@ -34,3 +34,9 @@ class ModelResult:
     figures: dict[str, FigureMaker] = field(default_factory=dict)
     captions: dict[str, str] = field(default_factory=dict)
     measurable: Any = None
+
+
+class RunStopped(RuntimeError):
+    """A model run stopped before its end (guard: NaN, runaway speed or energy, overlap, mass drift;
+    an unsupported option found at set-up): the message names the likely cause and the last good
+    checkpoint. The CLI prints it on one line and exits with status 1."""

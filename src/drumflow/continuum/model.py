@@ -49,7 +49,7 @@ from typing import Any
 
 import numpy as np
 
-from ..result import ModelResult
+from ..result import ModelResult, RunStopped
 from .closures.settings import ContinuumSettings
 
 #: solid fraction below which a cell counts as empty for the guard's speed check
@@ -76,7 +76,7 @@ VARIABLES: dict[str, tuple[str, str]] = {
 }
 
 
-class ContinuumRunError(RuntimeError):
+class ContinuumRunError(RunStopped):
     """The run was stopped (guard, unsupported closure); the message names the likely cause."""
 
 

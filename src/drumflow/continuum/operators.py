@@ -307,6 +307,38 @@ def face_to_cell(fx, fy, ax, ay, alpha):
 
 
 @njit(cache=True)
+def face_to_cell_mass_weighted(fx, fy, ax, ay, alpha, w):
+    """Cell force densities from face force densities, each face's force shared between its two
+    cells in proportion to their mass ``w`` (the solid fraction): cell c receives
+    ``2 w_c/(w_c + w_nb)`` times the face value, so both cells get the same acceleration from the
+    face and a nearly empty cell next to a bed does not take half of the bed's surface force. Equal
+    to :func:`face_to_cell` where ``w`` is uniform; zero stays zero (balanced faces)."""
+    ny, nx = fx.shape
+    cxv = np.zeros((ny, nx))
+    cyv = np.zeros((ny, nx))
+    for j in range(ny):
+        for i in range(nx):
+            if alpha[j, i] <= 0.0:
+                continue
+            ip = (i + 1) % nx
+            im = (i - 1) % nx
+            jp = (j + 1) % ny
+            jm = (j - 1) % ny
+            wc = w[j, i]
+            s = ax[j, i] + ax[j, ip]
+            if s > 0.0:
+                kl = 2.0 * wc / (wc + w[j, im]) if wc + w[j, im] > 0.0 else 1.0
+                kr = 2.0 * wc / (wc + w[j, ip]) if wc + w[j, ip] > 0.0 else 1.0
+                cxv[j, i] = (ax[j, i] * kl * fx[j, i] + ax[j, ip] * kr * fx[j, ip]) / s
+            s = ay[j, i] + ay[jp, i]
+            if s > 0.0:
+                kd = 2.0 * wc / (wc + w[jm, i]) if wc + w[jm, i] > 0.0 else 1.0
+                ku = 2.0 * wc / (wc + w[jp, i]) if wc + w[jp, i] > 0.0 else 1.0
+                cyv[j, i] = (ay[j, i] * kd * fy[j, i] + ay[jp, i] * ku * fy[jp, i]) / s
+    return cxv, cyv
+
+
+@njit(cache=True)
 def face_gradients(q, ax, ay, h):
     """Normal gradients ``(q_R - q_L)/h`` on open faces (0 on closed ones)."""
     ny, nx = q.shape

@@ -323,7 +323,7 @@ class ContinuumSolver:
         openx, openy = g.ax > 0, g.ay > 0
         for arr, mask in ((fsx, openx), (fsy, openy), (ffx, openx), (ffy, openy)):
             arr[~mask] = 0.0
-        Fsx, Fsy = op.face_to_cell(fsx, fsy, g.ax, g.ay, g.alpha)
+        Fsx, Fsy = op.face_to_cell_mass_weighted(fsx, fsy, g.ax, g.ay, g.alpha, phie)
         Ffx, Ffy = op.face_to_cell(ffx, ffy, g.ax, g.ay, g.alpha)
 
         # --- explicit terms --------------------------------------------------------------------

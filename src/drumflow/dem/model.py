@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from ..result import ModelResult
+from ..result import ModelResult, RunStopped
 from .contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from .contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
 from .engine import Engine, EngineConfig, EngineDiverged
@@ -43,7 +43,7 @@ SAFE_TIME_STEP_FRACTION = 0.3
 MAX_OVERLAP_RATIO = 0.05
 
 
-class DemRunError(RuntimeError):
+class DemRunError(RunStopped):
     """The run was stopped by the guard; the message names the likely cause."""
 
 
