@@ -358,14 +358,30 @@ def load_case_text(text: str, source: str = "<text>") -> Case:
     return build_case(data)
 
 
+#: The built-in default case (``drumflow run`` without a case file): the 75 mm glass-bead drum of
+#: 001 at 10 rpm, fill 0.25, dry, on the continuum model with a coarse mesh (l/R = 1/15 instead of
+#: 001's converged 1/37.5, so that it finishes in about a minute), stopped half a second after the
+#: surface angle and kinetic energy become steady. A case FILE without ``[model]`` runs the
+#: analytic model (the schema's default kind).
+DEFAULT_CASE: dict = {
+    "model": {
+        "kind": "continuum",
+        "continuum": {"cell_size_over_radius": 1.0 / 15.0, "duration_s": 4.0, "stop_at_steady": True,
+                      "steady_settle_s": 0.5},
+    },
+}
+
+
 def load_case(path: str | Path | None = None) -> Case:
-    """Read and validate a case file; with no path, the built-in default case (the 75 mm glass-bead
-    drum of 001 at 10 rpm, fill 0.25, dry)."""
+    """Read and validate a case file; with no path, the built-in default case
+    (:data:`DEFAULT_CASE`)."""
     if path is None:
-        return build_case({})
+        return default_case()
     return build_case(read_toml(path))
 
 
 def default_case() -> Case:
-    """The built-in default case."""
-    return build_case({})
+    """The built-in default case (:data:`DEFAULT_CASE`)."""
+    import copy
+
+    return build_case(copy.deepcopy(DEFAULT_CASE))

@@ -206,7 +206,9 @@ def snapshot_arrays(solver) -> dict[str, np.ndarray]:
     res = {}
     for k, v in out.items():
         v = np.asarray(v, dtype=float)
-        res[k] = np.where(act & np.isfinite(v), v, np.nan).astype(np.float32)
+        # beyond float32's range (e.g. the inertial number of a cell without pressure) -> NaN
+        ok = act & np.isfinite(v) & (np.abs(v) < 3.0e38)
+        res[k] = np.where(ok, v, np.nan).astype(np.float32)
     return res
 
 

@@ -25,11 +25,12 @@ with ``phi_min = 0.57``, ``phi_max = 0.635``, ``E_r = 0.05 GPa = 5e7 Pa``, ``eta
 ``eta1 = 5``. Interpretation: a rate-independent contact (compaction) pressure -- the
 Johnson-Jackson frictional pressure of 002 eq 31 with other constants. It diverges at ``phi_max``;
 ``phi_max - phi_s`` is floored at ``gap_min`` (a parameter, default 1e-6) so that it stays finite if
-a cell overshoots. Note on E_r: with 5e7 Pa the overburden of about 600 Pa at the bottom of the
-001 drum is carried at phi_s = 0.5702, i.e. the bed stays at phi_min; the same formula with
-OpenFOAM's Johnson-Jackson ``Fr = 0.05 Pa`` would carry it at phi_s of about 0.61, close to the
-0.618 packing 001 measured (a "GPa" for "Pa" slip in 001 is possible; not decided here). The
-printed value (0.05 GPa) is kept as the default; ``E_r`` is a setting.
+a cell overshoots. Note on E_r: with the printed 5e7 Pa the overburden of about 600 Pa at the
+bottom of the 001 drum is carried at phi_s = 0.5702, i.e. every bed stays at phi_min; the same
+formula with ``E_r = 0.05 Pa`` (OpenFOAM's Johnson-Jackson ``Fr``) carries it at phi_s of about
+0.61, close to the 0.618 packing 001 measured (a "GPa" for "Pa" slip in 001 is likely). drumflow's
+default (``[model.continuum] e_r_pa``) is 0.05 Pa; the printed value is one setting away and needs
+the explicit solid-pressure coupling (docs/models.md, "Choices of this session").
 
 Inertial number, 001 eq 12::
 
@@ -68,8 +69,10 @@ shear-induced (Bagnold) pressure implied by a dilatancy law ``phi(I) = phi_c / (
 
 This is the inverse of the dilatancy law: in steady shear at volume fraction phi_s the pressure is
 the one whose inertial number gives back phi_s (the form of sedFoam's ``MuIPPressure``, Chauchat et
-al. 2017). ``phi_c`` defaults to eq 11's phi_min (0.57, the loosest packing where contacts carry
-load), ``b = 0.31`` (order of the measured dilatancy slope; unverified, to be calibrated),
+al. 2017). ``phi_c`` defaults to eq 11's phi_max (0.635, random close packing: the packing of steady shear
+as I -> 0, as in sedFoam); with phi_c at eq 11's phi_min a bed at rest sits above phi_c, on the
+floored gap, and the shear pressure explodes. ``b = 0.31`` (order of the measured dilatancy slope;
+unverified, to be calibrated),
 ``phi_c - phi_s`` floored at ``gap_min_shear`` (default 1e-3, sedFoam's value). It is local and
 frame-invariant, it reduces to eq 11 where the bed is at rest (gamma_dot = 0), and it gives a
 non-zero pressure -- hence Coulomb friction -- in a layer that dilates below 0.57. Option ``eq11``
@@ -180,7 +183,9 @@ class MuIStress(SolidStressClosure):
 
     Parameters (SI): rho_s, d; mu_s, mu_d, i0 of eq 14; phi_min, phi_max, e_r, eta0, eta1, gap_min
     of eq 11; phi_c, b, gap_min_shear of the shear-induced pressure; shear_rate_reg [1/s] and
-    eta_max [Pa s] of the regularisation.
+    eta_max [Pa s] of the regularisation. The dataclass defaults are 001's constants as printed
+    (E_r = 5e7 Pa, phi_c = phi_min); the case schema's defaults (:mod:`.settings`) are drumflow's
+    choices (E_r = 0.05 Pa, phi_c = phi_max), see the module docstring.
     """
 
     rho_s: float
