@@ -63,7 +63,11 @@ def settled_engine(rebuild: bool):
     if CACHE.exists() and not rebuild:
         with np.load(CACHE) as z:
             data = {k: z[k] for k in z.files}
-        return Engine.from_checkpoint(setup.config, data), "cache"
+        eng = Engine.from_checkpoint(setup.config, data)
+        # a fresh list in this engine's particle order (a cache written by an older engine may hold
+        # another sort order); a rebuild changes nothing physical
+        eng.rebuild(carry=True)
+        return eng, "cache"
     log = RunLog()
     t0 = time.perf_counter()
     eng, setup, info = filled_engine(case, s, log)
@@ -79,8 +83,7 @@ def settled_engine(rebuild: bool):
 
 def engine_bytes(eng) -> int:
     arrays = [eng.force, eng.torque, eng.wall_history, eng.history, eng.row_start, eng.partner, eng.active,
-              eng.pair_buffer, eng.x_ref, eng.disp2, eng.overlap_ratio, eng.wall_torque, eng.rev_start,
-              eng.rev_pair]
+              eng.x_ref, eng.disp2, eng.overlap_ratio, eng.wall_torque, eng.slab_start]
     arrays += list(eng.state.arrays().values())
     return int(sum(a.nbytes for a in arrays))
 

@@ -119,7 +119,8 @@ def test_sorting_does_not_change_the_physics():
 
 
 def test_parallel_kernels_bit_identical_across_thread_counts(monkeypatch):
-    """The pair slots + ordered gather make the result independent of the thread count."""
+    """The two-phase slab pair loop (no two threads write to one particle, sums in a fixed order)
+    makes the result independent of the thread count."""
     import drumflow.dem.engine as engine_module
 
     if numba.config.NUMBA_NUM_THREADS < 2:

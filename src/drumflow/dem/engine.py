@@ -10,11 +10,12 @@ The law codes (normal, tangential, rolling, end-wall mode) are Numba literals: o
 specialisation per combination, compiled on first use and cached on disk; no law test remains in the
 hot loop.
 
-Race-free accumulation: the pair loop (parallel over the rows of the half list) writes each pair's
-force and both torques into that pair's own slot of ``pair_buffer``; the gather loop (parallel over
-particles) sums the slots of the pairs in a particle's row and its reverse row, then adds its wall
-contacts and gravity. No two threads write to one location and the summation order is fixed, so a
-run is bit-reproducible for any thread count.
+Race-free accumulation: the particles (sorted by cell, x-column major) are cut into slabs such that
+a pair of a row in slab s has its partner in slab s or s + 1; the pair loop runs the even slabs in
+parallel, then the odd ones, each pair adding its force and torques straight into both particles
+(no per-pair buffer, no second pass over the pairs); then a loop over the particles adds the walls
+and the closing half kick. No two threads write to one location and the summation order is fixed
+by the slabs, which depend on the state only, so a run is bit-reproducible for any thread count.
 """
 
 from __future__ import annotations
@@ -28,7 +29,7 @@ import numpy as np
 from numba import literally, njit, prange
 
 from .contact.model import HISTORY_WIDTH, contact_force
-from .neighbours import build_half_list, carry_history, reverse_index, spatial_order
+from .neighbours import build_half_list, carry_history, slab_bounds, spatial_order
 from .state import ParticleState
 from .walls.cylinder import cylinder_contact
 from .walls.end_walls import PERIODIC, ROTATING
@@ -64,6 +65,16 @@ def _wall_contact(nlaw, tlaw, rlaw, nx, ny, nz, delta, ai, m, vel, omg, i, vwx, 
         omg[i, 0], omg[i, 1], omg[i, 2] - wall_spin,
         wall_history, kw, P_pw, dt_hist)
     return wfx, wfy, wfz, -li * cx + qx, -li * cy + qy, -li * cz + qz, qz
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _clear_slot(history, k):
+    """history[k] = 0, writing only the entries that are not already +0.0 (a wall slot is cleared at
+    every step without contact: reads, not stores, keep the cache lines clean)."""
+    for w in range(history.shape[1]):
+        v = history[k, w]
+        if v != 0.0 or math.copysign(1.0, v) < 0.0:
+            history[k, w] = 0.0
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always")
@@ -163,8 +174,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
         if delta / ai > worst:
             worst = delta / ai
     else:
-        for w in range(wall_history.shape[1]):
-            wall_history[kw, w] = 0.0
+        _clear_slot(wall_history, kw)
     if end_mode != PERIODIC:
         w_omega = omega if end_mode == ROTATING else 0.0
         for side in range(2):
@@ -190,8 +200,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
                 if delta / ai > worst:
                     worst = delta / ai
             else:
-                for w in range(wall_history.shape[1]):
-                    wall_history[kw, w] = 0.0
+                _clear_slot(wall_history, kw)
     if lifters:
         far = lift_far - ai
         if far <= 0.0 or x * x + y * y >= far * far:
@@ -215,8 +224,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
                     if delta / ai > worst:
                         worst = delta / ai
                 else:
-                    for w in range(lifter_history.shape[1]):
-                        lifter_history[kl, w] = 0.0
+                    _clear_slot(lifter_history, kl)
     overlap_ratio[i] = worst
     wall_torque[i] = drum_tz
     force[i, 0] = fx
@@ -256,24 +264,54 @@ def _lifter_setup(lifters, geom, t, omega, radius):
     return n_lift, lift_h, lift_ht, cw, sw, lift_far
 
 
-#: rows per parallel chunk of the pair loop (each chunk has its own contact scratch)
-ROW_CHUNK = 256
+@njit(cache=True, fastmath=False, error_model="numpy")
+def _balanced_slab_order(phase, m, nthreads, slab_start, row_start):
+    """The slabs of one phase (slab 2 q + phase for q < m) in an order whose ``nthreads`` contiguous
+    blocks of (nearly) equal length hold (nearly) equal work -- listed pairs plus particles -- so that
+    a static split of the iterations balances the threads: slabs sorted by work and dealt in a snake
+    (0, 1, .., T-1, T-1, .., 0, 0, ..) to the blocks."""
+    t = max(1, min(nthreads, m))
+    work = np.empty(m, np.int64)
+    for q in range(m):
+        s = 2 * q + phase
+        work[q] = (row_start[slab_start[s + 1]] - row_start[slab_start[s]]) + (slab_start[s + 1] - slab_start[s])
+    idx = np.argsort(-work, kind="mergesort")
+    # block b takes the ranks r with snake(r) = b; blocks are laid out one after the other
+    size = np.zeros(t, np.int64)
+    for r in range(m):
+        c = r % (2 * t)
+        b = c if c < t else 2 * t - 1 - c
+        size[b] += 1
+    start = np.zeros(t, np.int64)
+    for b in range(1, t):
+        start[b] = start[b - 1] + size[b - 1]
+    fill = start.copy()
+    order = np.empty(m, np.int64)
+    for r in range(m):
+        c = r % (2 * t)
+        b = c if c < t else 2 * t - 1 - c
+        order[fill[b]] = idx[r]
+        fill[b] += 1
+    return order
 
 
 @njit(cache=True, fastmath=False, parallel=True, error_model="numpy")
 def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                   row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                   row_start, partner, slab_start, history, active,
                    wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio, wall_torque,
                    inv_mass, inv_inertia, half_dt):
     """Contact forces and torques at time t; ``dt_hist`` the spring increment time (0: no update).
     With half_dt > 0 the closing half kick v += half_dt F/m, w += half_dt T/I is fused into the
-    gather loop (one pass less over the particles). ``lifters`` (literal 0/1) compiles the lifter
+    wall loop (one pass less over the particles). ``lifters`` (literal 0/1) compiles the lifter
     contacts in or out; their tangential springs live in ``lifter_history`` (row n_lifters i + l).
 
-    Parallel form: the pair loop fills the pair slots, the gather sums, per particle, gravity, then
-    its reverse row (pairs where it is the partner, by increasing first index), then its own row,
-    then the walls -- exactly the order in which :func:`compute_forces_serial` accumulates, so both
-    give the same bits."""
+    Race-free two-phase pair loop: the particles are cut into slabs (``slab_start``,
+    :func:`.neighbours.slab_bounds`) such that a pair of a row in slab s has its partner in slab s
+    or s + 1. Phase 0 runs the even slabs in parallel, phase 1 the odd ones; within a slab the rows
+    go in increasing i and each pair adds its force and torques straight into both particles, so no
+    two threads ever write to one particle and every sum is taken in one fixed order (gravity, then
+    the phases' contributions in row order) whatever the thread count. Then, per particle, the
+    walls, the totals and the closing half kick."""
     literally(nlaw)
     literally(tlaw)
     literally(rlaw)
@@ -281,34 +319,6 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass
     literally(lifters)
     n = pos.shape[0]
     length = geom[G_LENGTH]
-    longest = _max_row(row_start)
-    # ---- pairs: one slot each
-    nchunk = (n + ROW_CHUNK - 1) // ROW_CHUNK
-    for c in prange(nchunk):
-        touching = np.empty(longest, np.int64)
-        for i in range(c * ROW_CHUNK, min(n, (c + 1) * ROW_CHUNK)):
-            ai = rad[i]
-            worst = overlap_ratio[i]
-            count = _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length,
-                                    touching)
-            for q in range(count):
-                k = touching[q]
-                (fx, fy, fz, tix, tiy, tiz, tjx, tjy, tjz, ratio) = _pair_contact(
-                    nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, partner[k], k, ai, history,
-                    P_pp, dt_hist, length)
-                pair_buffer[k, 0] = fx
-                pair_buffer[k, 1] = fy
-                pair_buffer[k, 2] = fz
-                pair_buffer[k, 3] = tix
-                pair_buffer[k, 4] = tiy
-                pair_buffer[k, 5] = tiz
-                pair_buffer[k, 6] = tjx
-                pair_buffer[k, 7] = tjy
-                pair_buffer[k, 8] = tjz
-                if ratio > worst:
-                    worst = ratio
-            overlap_ratio[i] = worst
-    # ---- gather + walls + gravity: one particle per iteration
     omega = geom[G_OMEGA]
     radius = geom[G_RADIUS]
     gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
@@ -316,102 +326,67 @@ def compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass
     wp = (omega, radius, length, lift_h, lift_ht, cw, sw, lift_far)
     for i in prange(n):
         m = mass[i]
-        fx = m * gx
-        fy = m * gy
-        fz = m * gz
-        tx = 0.0
-        ty = 0.0
-        tz = 0.0
-        for q in range(rev_start[i], rev_start[i + 1]):
-            k = rev_pair[q]
-            if active[k]:
-                fx -= pair_buffer[k, 0]
-                fy -= pair_buffer[k, 1]
-                fz -= pair_buffer[k, 2]
-                tx += pair_buffer[k, 6]
-                ty += pair_buffer[k, 7]
-                tz += pair_buffer[k, 8]
-        for k in range(row_start[i], row_start[i + 1]):
-            if active[k]:
-                fx += pair_buffer[k, 0]
-                fy += pair_buffer[k, 1]
-                fz += pair_buffer[k, 2]
-                tx += pair_buffer[k, 3]
-                ty += pair_buffer[k, 4]
-                tz += pair_buffer[k, 5]
-        _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, (fx, fy, fz, tx, ty, tz), overlap_ratio[i],
-                        pos, vel, omg, rad, mass, force, torque, wall_history, lifter_history, P_pw, geom,
-                        dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, half_dt, n_lift, wp)
-    return 0
-
-
-@njit(cache=True, fastmath=False, error_model="numpy")
-def compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                          row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                          wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist, overlap_ratio,
-                          wall_torque, inv_mass, inv_inertia, half_dt):
-    """:func:`compute_forces` on one thread, bit for bit, in one pass and with no pair slots.
-
-    Rows are taken in increasing i and each pair adds its force and torques straight into both
-    particles. Particle p then receives, after gravity, the pairs of the rows i < p where it is the
-    partner (increasing i: its reverse row), then its own row (rows i > p hold only partners > i) --
-    the parallel gather's order. After row p nothing more reaches p, so its walls, totals and closing
-    half kick follow at once (no later pair reads its velocity: rows i > p never list p)."""
-    literally(nlaw)
-    literally(tlaw)
-    literally(rlaw)
-    literally(end_mode)
-    literally(lifters)
-    n = pos.shape[0]
-    length = geom[G_LENGTH]
-    omega = geom[G_OMEGA]
-    radius = geom[G_RADIUS]
-    gx, gy, gz = gravity_vector(t, geom[G_GX], geom[G_GY], geom[G_GZ], geom[G_BETA], geom[G_ROCK_F])
-    n_lift, lift_h, lift_ht, cw, sw, lift_far = _lifter_setup(lifters, geom, t, omega, radius)
-    wp = (omega, radius, length, lift_h, lift_ht, cw, sw, lift_far)
-    for i in range(n):
-        m = mass[i]
         force[i, 0] = m * gx
         force[i, 1] = m * gy
         force[i, 2] = m * gz
         torque[i, 0] = 0.0
         torque[i, 1] = 0.0
         torque[i, 2] = 0.0
-    touching = np.empty(_max_row(row_start), np.int64)
-    for i in range(n):
-        ai = rad[i]
-        worst = overlap_ratio[i]
-        fx = force[i, 0]
-        fy = force[i, 1]
-        fz = force[i, 2]
-        tx = torque[i, 0]
-        ty = torque[i, 1]
-        tz = torque[i, 2]
-        count = _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length,
-                                touching)
-        for q in range(count):
-            k = touching[q]
-            j = partner[k]
-            (pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz, ratio) = _pair_contact(
-                nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, j, k, ai, history, P_pp, dt_hist,
-                length)
-            fx += pfx
-            fy += pfy
-            fz += pfz
-            tx += tix
-            ty += tiy
-            tz += tiz
-            force[j, 0] -= pfx
-            force[j, 1] -= pfy
-            force[j, 2] -= pfz
-            torque[j, 0] += tjx
-            torque[j, 1] += tjy
-            torque[j, 2] += tjz
-            if ratio > worst:
-                worst = ratio
-        _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, (fx, fy, fz, tx, ty, tz), worst,
-                        pos, vel, omg, rad, mass, force, torque, wall_history, lifter_history, P_pw, geom,
-                        dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, half_dt, n_lift, wp)
+    longest = _max_row(row_start)
+    # slab_start packs [nslab, bounds (nslab + 1), order of phase 0, order of phase 1] (Engine._slabs)
+    nslab = slab_start[0]
+    for phase in range(2):
+        m = (nslab - phase + 1) // 2
+        first = nslab + 2 + (0 if phase == 0 else (nslab + 1) // 2)
+        for qs in prange(m):
+            # a work-balanced order: each thread's static block of iterations holds about the same
+            # number of pairs; which thread takes a slab changes no bit (a particle's pairs come
+            # from its own slab and the one before, in different phases)
+            s = 2 * slab_start[first + qs] + phase
+            touching = np.empty(longest, np.int64)
+            for i in range(slab_start[1 + s], slab_start[2 + s]):
+                ai = rad[i]
+                worst = overlap_ratio[i]
+                fx = force[i, 0]
+                fy = force[i, 1]
+                fz = force[i, 2]
+                tx = torque[i, 0]
+                ty = torque[i, 1]
+                tz = torque[i, 2]
+                count = _touching_pairs(end_mode, pos, rad, i, ai, row_start, partner, history, active, length,
+                                        touching)
+                for q in range(count):
+                    k = touching[q]
+                    j = partner[k]
+                    (pfx, pfy, pfz, tix, tiy, tiz, tjx, tjy, tjz, ratio) = _pair_contact(
+                        nlaw, tlaw, rlaw, end_mode, pos, vel, omg, rad, mass, i, j, k, ai, history, P_pp,
+                        dt_hist, length)
+                    fx += pfx
+                    fy += pfy
+                    fz += pfz
+                    tx += tix
+                    ty += tiy
+                    tz += tiz
+                    force[j, 0] -= pfx
+                    force[j, 1] -= pfy
+                    force[j, 2] -= pfz
+                    torque[j, 0] += tjx
+                    torque[j, 1] += tjy
+                    torque[j, 2] += tjz
+                    if ratio > worst:
+                        worst = ratio
+                force[i, 0] = fx
+                force[i, 1] = fy
+                force[i, 2] = fz
+                torque[i, 0] = tx
+                torque[i, 1] = ty
+                torque[i, 2] = tz
+                overlap_ratio[i] = worst
+    for i in prange(n):
+        _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i,
+                        (force[i, 0], force[i, 1], force[i, 2], torque[i, 0], torque[i, 1], torque[i, 2]),
+                        overlap_ratio[i], pos, vel, omg, rad, mass, force, torque, wall_history, lifter_history,
+                        P_pw, geom, dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, half_dt, n_lift, wp)
     return 0
 
 
@@ -443,11 +418,9 @@ def _kick_drift(pos, vel, omg, force, torque, inv_mass, inv_inertia, dt, x_ref, 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
 def advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia, force,
-            torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
-            lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum,
-            serial):
+            torque, row_start, partner, slab_start, history, active, wall_history,
+            lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
     """Run up to ``nsteps`` whole steps from time t0. Returns (steps done, time, needs_rebuild).
-    ``serial`` (one thread): the fused one-pass force kernel, the same bits as the parallel one.
 
     When a drift moves a particle more than skin/2 from ``x_ref`` it returns with needs_rebuild = 1
     *inside* that step (after the drift, before the forces); the caller rebuilds and calls again with
@@ -473,16 +446,10 @@ def advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_m
             if worst > limit:
                 return s, t, 1
         mid_step = 0
-        if serial:
-            compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                                  row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                                  wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio,
-                                  wall_torque, inv_mass, inv_inertia, 0.5 * dt)
-        else:
-            compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                           row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
-                           wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
-                           inv_mass, inv_inertia, 0.5 * dt)
+        compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
+                       row_start, partner, slab_start, history, active,
+                       wall_history, lifter_history, P_pp, P_pw, geom, t, dt, overlap_ratio, wall_torque,
+                       inv_mass, inv_inertia, 0.5 * dt)
         tq = 0.0
         for i in range(n):
             tq += wall_torque[i]
@@ -506,24 +473,19 @@ def step_functions(nlaw: int, tlaw: int, rlaw: int, end_mode: int, lifters: int 
 
     @njit(fastmath=False)
     def advance_entry(pos, vel, omg, rad, mass, inv_mass, inv_inertia, force, torque, row_start, partner,
-                      rev_start, rev_pair, history, active, pair_buffer, wall_history, lifter_history, P_pp,
-                      P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum, serial):
+                      slab_start, history, active, wall_history, lifter_history, P_pp,
+                      P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio, wall_torque, torque_sum):
         return advance(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, inv_mass, inv_inertia,
-                       force, torque, row_start, partner, rev_start, rev_pair, history, active, pair_buffer,
+                       force, torque, row_start, partner, slab_start, history, active,
                        wall_history, lifter_history, P_pp, P_pw, geom, t0, nsteps, mid_step, x_ref, disp2, overlap_ratio,
-                       wall_torque, torque_sum, serial)
+                       wall_torque, torque_sum)
 
     @njit(fastmath=False)
-    def forces_entry(pos, vel, omg, rad, mass, force, torque, row_start, partner, rev_start, rev_pair,
-                     history, active, pair_buffer, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
-                     overlap_ratio, wall_torque, inv_mass, inv_inertia, serial):
-        if serial:
-            return compute_forces_serial(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force,
-                                         torque, row_start, partner, rev_start, rev_pair, history, active,
-                                         pair_buffer, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
-                                         overlap_ratio, wall_torque, inv_mass, inv_inertia, 0.0)
+    def forces_entry(pos, vel, omg, rad, mass, force, torque, row_start, partner, slab_start,
+                     history, active, wall_history, lifter_history, P_pp, P_pw, geom, t, dt_hist,
+                     overlap_ratio, wall_torque, inv_mass, inv_inertia):
         return compute_forces(nlaw, tlaw, rlaw, end_mode, lifters, pos, vel, omg, rad, mass, force, torque,
-                              row_start, partner, rev_start, rev_pair, history, active, pair_buffer, wall_history,
+                              row_start, partner, slab_start, history, active, wall_history,
                               lifter_history, P_pp,
                               P_pw, geom, t, dt_hist, overlap_ratio, wall_torque, inv_mass, inv_inertia, 0.0)
 
@@ -679,11 +641,21 @@ class Engine:
         else:
             history = np.zeros((partner.size, self.history_width))
         self.row_start, self.partner, self.history = row_start, partner, history
-        self.rev_start, self.rev_pair = reverse_index(row_start, partner, n)
         self.active = (np.abs(history).sum(axis=1) > 0).astype(np.uint8)
-        self.pair_buffer = np.zeros((partner.size, 9))
         self.x_ref = st.position.copy()
+        self.slab_start = self._slabs()
         self.rebuilds += 1
+
+    def _slabs(self) -> np.ndarray:
+        """The slabs of the two-phase pair loop, from the positions at the last build (``x_ref``) and
+        the list: a function of the state only (so a resumed run finds the same ones)."""
+        box_lo, box_hi = self.box()
+        bounds = slab_bounds(self.x_ref, self.row_start, self.partner, self.cell_size, self.z_period, box_lo, box_hi)
+        nslab = bounds.shape[0] - 1
+        threads = min(self.threads(), numba.config.NUMBA_NUM_THREADS)
+        orders = [_balanced_slab_order(phase, (nslab - phase + 1) // 2, threads, bounds, self.row_start)
+                  for phase in (0, 1)]
+        return np.concatenate([np.array([nslab], np.int64), bounds.astype(np.int64), *orders]).astype(np.int64)
 
     # ------------------------------------------------------------------ stepping
     def _forces(self, dt_hist: float) -> None:
@@ -691,10 +663,10 @@ class Engine:
         _, forces = step_functions(c.normal_code, c.tangential_code, c.rolling_code, c.end_mode, c.lifters_code)
         forces(st.position,
                        st.velocity, st.angular_velocity, st.radius, st.mass, self.force, self.torque,
-                       self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
-                       self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw,
+                       self.row_start, self.partner, self.slab_start, self.history,
+                       self.active, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw,
                        self.geom, self.time, dt_hist, self.overlap_ratio, self.wall_torque, st.inv_mass,
-                       st.inv_inertia, numba.get_num_threads() == 1)
+                       st.inv_inertia)
 
     def _lifter_history(self) -> np.ndarray:
         """The lifter springs, (lifter_count n, width), resized (zeros) when the configuration's count
@@ -729,10 +701,10 @@ class Engine:
             s, t, need = stepper(
                 st.position, st.velocity,
                 st.angular_velocity, st.radius, st.mass, st.inv_mass, st.inv_inertia, self.force,
-                self.torque, self.row_start, self.partner, self.rev_start, self.rev_pair, self.history,
-                self.active, self.pair_buffer, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw, self.geom,
+                self.torque, self.row_start, self.partner, self.slab_start, self.history,
+                self.active, self.wall_history, self._lifter_history(), c.params_pp, c.params_pw, self.geom,
                 self.time, nsteps - done, self._mid_step, self.x_ref, self.disp2, self.overlap_ratio,
-                self.wall_torque, torque_sum, numba.get_num_threads() == 1)
+                self.wall_torque, torque_sum)
             done += s
             self.step += s
             self.time = t
@@ -766,7 +738,7 @@ class Engine:
         out.update(force=self.force, torque=self.torque, wall_history=self.wall_history,
                    lifter_history=self._lifter_history(),
                    history=self.history, row_start=self.row_start, partner=self.partner,
-                   active=self.active, pair_buffer=self.pair_buffer, x_ref=self.x_ref,
+                   active=self.active, x_ref=self.x_ref,
                    overlap_ratio=self.overlap_ratio,
                    scalars=np.array([self.time, self.step, self.rebuilds, self._mid_step], np.float64),
                    torque_log=np.array(self.torque_log, np.float64).reshape(-1, 2))
@@ -790,10 +762,9 @@ class Engine:
             eng.lifter_history = np.zeros((config.lifter_count * n, width))
         eng.row_start = np.array(data["row_start"])
         eng.partner = np.array(data["partner"])
-        eng.rev_start, eng.rev_pair = reverse_index(eng.row_start, eng.partner, n)
         eng.active = np.array(data["active"])
-        eng.pair_buffer = np.array(data["pair_buffer"])
         eng.x_ref = np.array(data["x_ref"])
+        eng.slab_start = eng._slabs()
         eng.overlap_ratio = np.array(data["overlap_ratio"])
         eng.disp2 = np.zeros(n)
         eng.wall_torque = np.zeros(n)

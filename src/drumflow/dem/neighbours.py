@@ -75,7 +75,8 @@ def cell_index(pos, lo, counts, size):
             if k >= counts[d]:
                 k = counts[d] - 1
             c[d] = k
-        out[i] = (c[2] * counts[1] + c[1]) * counts[0] + c[0]
+        # x slowest: cell order is x-column major, so a sorted list splits into x slabs (slab_bounds)
+        out[i] = (c[0] * counts[1] + c[1]) * counts[2] + c[2]
     return out
 
 
@@ -101,11 +102,19 @@ def bin_particles(cells, ncells):
 def _pair_rows(pos, rad, skin, z_period, lo, counts, size, cells, start, members, row_start, partner, count_only):
     n = pos.shape[0]
     nx, ny, nz = counts[0], counts[1], counts[2]
+    # particles in cell order (the usual case, right after a sort): a partner j > i lies in a cell
+    # whose index is not below i's, so the cells before it need no visit (the same list, half the
+    # candidates)
+    ordered = True
+    for i in range(1, n):
+        if cells[i] < cells[i - 1]:
+            ordered = False
+            break
     for i in prange(n):
         c = cells[i]
-        cx = c % nx
-        cy = (c // nx) % ny
-        cz = c // (nx * ny)
+        cz = c % nz
+        cy = (c // nz) % ny
+        cx = c // (nz * ny)
         found = 0
         base = 0 if count_only else row_start[i]
         for dzi in range(3):
@@ -127,7 +136,9 @@ def _pair_rows(pos, rad, skin, z_period, lo, counts, size, cells, start, members
                     kx = cx + dx
                     if kx < 0 or kx >= nx:
                         continue
-                    cc = (kz * ny + ky) * nx + kx
+                    cc = (kx * ny + ky) * nz + kz
+                    if ordered and cc < c:
+                        continue
                     for m in range(start[cc], start[cc + 1]):
                         j = members[m]
                         if j <= i:
@@ -151,10 +162,14 @@ def _pair_rows(pos, rad, skin, z_period, lo, counts, size, cells, start, members
 def _sort_rows(row_start, partner):
     n = row_start.shape[0] - 1
     for i in range(n):
-        a = row_start[i]
-        b = row_start[i + 1]
-        if b - a > 1:
-            partner[a:b] = np.sort(partner[a:b])
+        # insertion sort: rows are short (a few tens) and distinct, the result is np.sort's
+        for p in range(row_start[i] + 1, row_start[i + 1]):
+            v = partner[p]
+            q = p - 1
+            while q >= row_start[i] and partner[q] > v:
+                partner[q + 1] = partner[q]
+                q -= 1
+            partner[q + 1] = v
 
 
 @njit(cache=True, fastmath=False, error_model="numpy")
@@ -232,3 +247,56 @@ def spatial_order(pos: np.ndarray, cell_size: float, z_period: float, box_lo, bo
     lo, counts, size = cell_grid(pos, cell_size, z_period, box_lo, box_hi)
     cells = cell_index(pos, lo, counts, size)
     return np.argsort(cells, kind="stable")
+
+
+#: most slabs of the two-phase pair loop (a constant: the slabs, hence the summation order, never
+#: depend on the thread count)
+MAX_SLABS = 64
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def slab_bounds(pos, row_start, partner, cell_size, z_period, box_lo, box_hi):
+    """Split the particles (in index order) into slabs of whole x cell columns, balanced by count, for
+    the race-free two-phase pair loop: returns slab_start (nslab + 1).
+
+    Valid when every listed pair (i, j > i) has j in the slab of i or in the next one -- true when the
+    particles are sorted by cell (x-column major, :func:`cell_index`) since a partner is at most one
+    column further; checked here pair by pair, and when it fails (unsorted particles) the answer is a
+    single slab (the pair loop then runs on one thread). The slabs depend only on the positions at the
+    build and the list, never on the thread count."""
+    n = pos.shape[0]
+    out = np.zeros(2, np.int64)
+    out[1] = n
+    if n == 0:
+        return out
+    lo, counts, size = cell_grid(pos, cell_size, z_period, box_lo, box_hi)
+    cut = np.zeros(MAX_SLABS + 1, np.int64)
+    nslab = 0
+    target = max(1, n // MAX_SLABS)
+    prev = -1
+    since = 0
+    for i in range(n):
+        k = int((pos[i, 0] - lo[0]) / size[0])
+        if k < 0:
+            k = 0
+        if k >= counts[0]:
+            k = counts[0] - 1
+        if k < prev:
+            return out  # not in column order
+        if k != prev and (i == 0 or (since >= target and nslab < MAX_SLABS - 1)):
+            nslab += 1
+            cut[nslab - 1] = i
+            since = 0
+        prev = k
+        since += 1
+    cut[nslab] = n
+    slab = np.empty(n, np.int64)
+    for s in range(nslab):
+        for i in range(cut[s], cut[s + 1]):
+            slab[i] = s
+    for i in range(n):
+        for k in range(row_start[i], row_start[i + 1]):
+            d = slab[partner[k]] - slab[i]
+            if d < 0 or d > 1:
+                return out
+    return cut[:nslab + 1].copy()

@@ -39,7 +39,7 @@ NORMAL_LINEAR_LATCHING = 2
 HISTORY_WIDTH = 4
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def contact_force(nlaw, tlaw, rlaw, nx, ny, nz, delta, r_eff, m_eff, li, lj,
                   vx, vy, vz, wsx, wsy, wsz, wrx, wry, wrz, hist, k, P, dt):
     """Force on i and torques of one contact; updates ``hist[k]``.

@@ -24,7 +24,7 @@ NONE = 1
 OMEGA_EPS = 1e-12
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def cdt_torque(wx, wy, wz, mu_r, fn_el, r_eff):
     """CDT rolling torque on particle i for relative angular velocity w = omega_i - omega_j."""
     w = math.sqrt(wx * wx + wy * wy + wz * wz)

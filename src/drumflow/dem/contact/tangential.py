@@ -31,7 +31,7 @@ LINEAR_HISTORY = 1
 NONE = 2
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def rotate_spring(hx, hy, hz, nx, ny, nz):
     """The spring xi rotated into the tangent plane of normal n, its length kept."""
     old2 = hx * hx + hy * hy + hz * hz
@@ -48,7 +48,7 @@ def rotate_spring(hx, hy, hz, nx, ny, nz):
     return hx, hy, hz
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def coulomb_spring_force(hx, hy, hz, kt, gamma_t, vtx, vty, vtz, fmax):
     """(F_t, new xi) of a tangential spring-dashpot capped by Coulomb's fmax = mu F_n."""
     fsx = -kt * hx
