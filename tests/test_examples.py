@@ -23,3 +23,16 @@ def test_the_table_i_calibration_example_finds_table_iii_mu_d(tmp_path):
     # 001 Table III: glass mu_d = 0.64; the analytic scaling was fitted with it, so it comes back
     assert result.parameters["material.mu_d"] == pytest.approx(0.64, abs=0.01)
     assert all(abs(row["residual_sigma"]) < 1 for row in result.targets)
+
+
+def test_the_simulation_model_examples_are_valid_files():
+    """The continuum sweep and calibration examples are minutes of runs (not run here): their files,
+    base cases, axes, parameters and bounds validate before any work."""
+    from drumflow.sweep.calibrate import _load_spec
+
+    sweep = load_sweep(EXAMPLES / "sweep_continuum_speed.toml")
+    assert [p.overrides["operation.speed_rpm"] for p in sweep.points] == [5.0, 10.0, 20.0]
+    assert sweep.base_data["model"]["kind"] == "continuum"
+    spec, base, targets = _load_spec(EXAMPLES / "calibrate_continuum_end_walls.toml")
+    assert [p.field for p in spec.parameter] == ["model.continuum.end_wall_friction"]
+    assert [t.value for t in targets] == [31.3, 33.7, 39.1]
