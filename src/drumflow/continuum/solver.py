@@ -490,7 +490,6 @@ class ContinuumSolver:
         p0 = self.pressure_of(phi, s.shear_rate)
         p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), s.shear_rate)
         stiff = np.where(act, np.maximum(p1 - p0, 0.0) / eps, 0.0)
-        ny, nx = phi.shape
         sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
         sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
         Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
