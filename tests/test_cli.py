@@ -129,3 +129,19 @@ def test_case_reference_in_readme_is_current():
     readme = Path(__file__).resolve().parents[1] / "README.md"
     text = readme.read_text(encoding="utf-8")
     assert readme_with_reference(text) == text, "run: python -m drumflow.docs README.md"
+
+
+def test_a_run_stopped_by_the_guard_exits_1_with_one_line(tmp_path):
+    """A DEM case with a time step of ~17 Rayleigh times diverges while settling: the CLI prints the
+    likely cause on one line (no traceback) and exits with status 1."""
+    case = tmp_path / "bad.toml"
+    case.write_text(
+        '[drum]\nradius_m = 0.02\nlength_m = 0.008\n[material]\nname = "glass"\nparticle_diameter_m = 0.002\n'
+        'youngs_modulus_pa = 5e6\n[operation]\nspeed_rpm = 30\nfill = 0.2\n[model]\nkind = "dem"\n'
+        '[model.dem]\ntime_step_s = 2e-3\nduration_s = 0.2\nsettle_max_time_s = 0.2\nprogress = false\n'
+        '[output]\nfigures = false\n'
+    )
+    result = runner.invoke(app, ["run", str(case), "--out", str(tmp_path / "r")])
+    assert result.exit_code == 1, result.output
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("drumflow: error:") and "time step" in lines[0]

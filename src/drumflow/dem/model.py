@@ -135,8 +135,13 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     rest = build_setup(case, s, omega=0.0).config
     rest.rocking_amplitude_rad = 0.0
     eng = Engine(rest, state)
-    settled, t_settle = settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s,
-                               case.material.particle_diameter_m, case.operation.gravity_m_s2)
+    try:
+        settled, t_settle = settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s,
+                                   case.material.particle_diameter_m, case.operation.gravity_m_s2)
+    except EngineDiverged as exc:
+        reason = f"{exc} while settling the charge: " + _hint(setup)
+        log.info(f"dem: STOPPED: {reason}")
+        raise DemRunError(reason + " (stopped before the first checkpoint)") from None
     if not settled:
         log.info(f"WARNING: dem: not settled after {t_settle:.3g} s (kinetic energy "
                  f"{eng.kinetic_energy():.3g} J); continuing")
