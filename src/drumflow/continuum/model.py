@@ -39,7 +39,6 @@ above ``guard_mass_drift`` (relative; the advection is conservative to round-off
 
 from __future__ import annotations
 
-import contextlib
 import json
 import math
 import time
@@ -49,6 +48,7 @@ from typing import Any
 
 import numpy as np
 
+from ..io.progress import simulated_time_progress
 from ..result import ModelResult, RunStopped
 from .closures.settings import ContinuumSettings
 
@@ -329,26 +329,6 @@ def steady_window_start(times, angles, energies, window: float, angle_tol: float
     return None
 
 
-# ---------------------------------------------------------------------- progress
-def progress_bar(enabled: bool, label: str):
-    """A rich progress bar on stderr (simulated time, rate, ETA), or a silent stand-in."""
-    if not enabled:
-        class _Quiet:
-            def add_task(self, *a, **k):
-                return 0
-
-            def update(self, *a, **k):
-                pass
-
-        return contextlib.nullcontext(_Quiet())
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-    return Progress(TextColumn(label + " t = {task.completed:.3f} / {task.total:.3f} s"), BarColumn(),
-                    TextColumn("{task.fields[rate]}"), TextColumn("ETA"), TimeRemainingColumn(),
-                    console=Console(stderr=True), transient=False)
-
-
 # ---------------------------------------------------------------------- runner
 def run_continuum(case, log, settings: ContinuumSettings | None = None) -> ModelResult:
     """Run the continuum model on a case (module docstring)."""
@@ -445,7 +425,7 @@ def run_continuum(case, log, settings: ContinuumSettings | None = None) -> Model
     prev = None
     in_step = False
     try:
-        with progress_bar(s.progress, "continuum") as bar:
+        with simulated_time_progress(s.progress, "continuum") as bar:
             task = bar.add_task("continuum", total=s.duration_s, completed=solver.state.time, rate="")
             last_update = 0.0
             while not finished():

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from ..io.progress import simulated_time_progress
 from ..result import ModelResult, RunStopped
 from .contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from .contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
@@ -295,7 +296,7 @@ def run_dem(case, log, settings: DemSettings | None = None) -> ModelResult:
     if eng.step == 0:
         write_snapshot(pdir, 0, eng, vtk_entries)
         save_checkpoint()
-    progress = _progress(s.progress, s.duration_s)
+    progress = simulated_time_progress(s.progress, "dem")
     wall0 = time.perf_counter()
     step0 = eng.step
     try:
@@ -329,26 +330,6 @@ def run_dem(case, log, settings: DemSettings | None = None) -> ModelResult:
     log.info(f"dem: {eng.step - step0} steps x {n} particles in {wall:.3g} s = {rate:.3g} particle-steps/s; "
              f"{eng.rebuilds} neighbour rebuilds")
     return _result(case, s, eng, setup, pdir, log, info)
-
-
-def _progress(enabled: bool, total_time: float):
-    import contextlib
-
-    if not enabled:
-        class _Quiet:
-            def add_task(self, *a, **k):
-                return 0
-
-            def update(self, *a, **k):
-                pass
-
-        return contextlib.nullcontext(_Quiet())
-    from rich.console import Console
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
-    return Progress(TextColumn("dem t = {task.completed:.3f} / {task.total:.3f} s"), BarColumn(),
-                    TextColumn("{task.fields[rate]}"), TextColumn("ETA"), TimeRemainingColumn(),
-                    console=Console(stderr=True), transient=False)
 
 
 def _result(case, s: DemSettings, eng: Engine, setup: Setup, pdir: Path, log, info: dict) -> ModelResult:
