@@ -44,8 +44,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 
 from . import operators as op
 from .closures.base import SolidState
@@ -53,6 +51,7 @@ from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
 from .grid import Grid
+from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, nested_dissection_order
 from .walls import WallMotion
 
 
@@ -117,6 +116,14 @@ class ContinuumSolver:
         act = grid.active
         self.index[act] = np.arange(int(act.sum()))
         self.n = int(act.sum())
+        # linear solvers (.linsolve): one fixed pattern for the face-Laplacian systems (open faces),
+        # a nested-dissection order for the stress system (u', v' of a cell together)
+        ones = np.ones(grid.shape)
+        fr, fc, _ = op.poisson_matrix(self.index, grid.ax, grid.ay, ones, ones)
+        self._face_solver = SymmetricPatternSolver(fr, fc, self.n)
+        jj, ii = np.nonzero(act)
+        cells = nested_dissection_order(ii, jj)
+        self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
         self.wvx, self.wvy = walls.velocity(grid.wall_x, grid.wall_y)
         self.state = Fields.zeros(grid.shape)
@@ -367,10 +374,10 @@ class ContinuumSolver:
         r, c, v = op.stress_matrix(self.index, n, g.ax, g.ay, h, etax, etay, g.wall_area, g.wall_dist,
                                    g.wall_noslip, eta_t)
         diag = (V * A_eff)[act]
-        M = sp.coo_matrix((v, (r, c)), shape=(2 * n, 2 * n)).tocsr()
-        M = M + sp.diags(np.concatenate([diag, diag]))
         rhs = np.concatenate([(V * (rsu - A_eff * self.urx))[act], (V * (rsv - A_eff * self.ury))[act]])
-        sol = spla.spsolve(M.tocsc(), rhs)
+        two_n = np.arange(2 * n)
+        sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
+                                            np.concatenate([v, diag, diag]), rhs)
         us_star = np.zeros(g.shape); vs_star = np.zeros(g.shape)
         us_star[act] = sol[:n] + self.urx[act]
         vs_star[act] = sol[n:] + self.ury[act]
@@ -426,11 +433,13 @@ class ContinuumSolver:
         Umx = phx * Usx + pfx * Ufx
         Umy = phy * Usy + pfy * Ufy
         div = op.divergence(Umx, Umy, g.ax, g.ay, g.alpha, h)
-        r, c, v = op.poisson_matrix(self.index, g.ax, g.ay, bx, by)
-        P = sp.coo_matrix((v, (r, c)), shape=(n, n)).tocsr()
-        pin = int(np.argmax(P.diagonal()))
-        P = P + sp.csr_matrix(([P.diagonal().max()], ([pin], [pin])), shape=(n, n))
-        dp_vec = spla.spsolve(P.tocsc(), -(V * div)[act])
+        _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, bx, by)
+        P = self._face_solver.matrix(v)
+        # pure Neumann problem: pin the cell of the largest diagonal (adds its diagonal again)
+        dslot = self._face_solver.diagonal_slots()
+        pin = int(np.argmax(P.data[dslot]))
+        P.data[dslot[pin]] *= 2.0
+        dp_vec = self._face_solver.solve(P, -(V * div)[act])
         dp = np.zeros(g.shape)
         dp[act] = dp_vec
         gdx, gdy = op.face_gradients(dp, g.ax, g.ay, h)
@@ -497,11 +506,10 @@ class ContinuumSolver:
         if not (Dx.any() or Dy.any()):
             return phi_adv
         V = np.where(act, g.volume, 1.0)
-        r, c, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-        L = sp.coo_matrix((v, (r, c)), shape=(self.n, self.n)).tocsr()
-        A = L * dt + sp.diags(V[act])
+        _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
+        A = self._face_solver.matrix(v * dt, V[act])
         incr = np.zeros(g.shape)
-        incr[act] = spla.spsolve(A.tocsc(), (V * (phi_adv - phi))[act])
+        incr[act] = self._face_solver.solve(A, (V * (phi_adv - phi))[act])
         # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
         gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
         dUx = -cpx * sx * gx

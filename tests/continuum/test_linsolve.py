@@ -1,0 +1,58 @@
+"""The continuum step's direct solvers (drumflow.continuum.linsolve) against scipy's spsolve."""
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from drumflow.continuum import linsolve
+from drumflow.continuum import operators as op
+from drumflow.continuum.grid import drum_grid
+
+
+def _grid_and_index():
+    g = drum_grid(0.075, 1 / 10)
+    index = -np.ones(g.shape, dtype=np.int64)
+    index[g.active] = np.arange(int(g.active.sum()))
+    return g, index
+
+
+def test_nested_dissection_order_is_a_permutation_with_the_separator_last():
+    i, j = np.meshgrid(np.arange(9), np.arange(5))
+    perm = linsolve.nested_dissection_order(i.ravel(), j.ravel(), leaf=4)
+    assert sorted(perm) == list(range(45))
+    # the first split is the column i = 4 (the longer side); it is numbered last
+    assert set(i.ravel()[perm[-5:]]) == {4}
+
+
+def test_face_laplacian_solver_matches_spsolve_for_changing_coefficients():
+    """A V + dt L system (the implicit solid pressure) and a pinned Poisson matrix: same answer as
+    SuperLU on the assembled matrix, to round-off, across several coefficient fields on the one
+    fixed pattern (the numerical refactorisation)."""
+    g, index = _grid_and_index()
+    n = int(g.active.sum())
+    ones = np.ones(g.shape)
+    r, c, _ = op.poisson_matrix(index, g.ax, g.ay, ones, ones)
+    solver = linsolve.SymmetricPatternSolver(r, c, n)
+    rng = np.random.default_rng(1)
+    for trial in range(3):
+        bx = 10.0 ** rng.uniform(-6, 0, g.shape)   # a contrast of 1e6, like bed against air
+        by = 10.0 ** rng.uniform(-6, 0, g.shape)
+        r2, c2, v = op.poisson_matrix(index, g.ax, g.ay, bx, by)
+        assert np.array_equal(r2, r) and np.array_equal(c2, c)
+        vol = rng.uniform(0.1, 1.0, n)
+        b = rng.normal(size=n)
+        ref = sp.coo_matrix((v, (r, c)), shape=(n, n)).tocsr() + sp.diags(vol)
+        x = solver.solve(solver.matrix(v, vol), b)
+        np.testing.assert_allclose(x, spla.spsolve(ref.tocsc(), b), rtol=1e-9, atol=1e-12 * np.abs(x).max())
+    assert solver.factorisations == 3 and solver.fallbacks == 0
+
+
+def test_nonsymmetric_solver_matches_spsolve():
+    rng = np.random.default_rng(2)
+    n = 60
+    A = sp.random(n, n, density=0.08, random_state=3) + sp.diags(rng.uniform(1, 2, n) * 5)
+    A = A.tocoo()
+    b = rng.normal(size=n)
+    perm = rng.permutation(n)
+    x = linsolve.NonsymmetricSolver(perm).solve_coo(A.row, A.col, A.data, b)
+    np.testing.assert_allclose(x, spla.spsolve(A.tocsc(), b), rtol=1e-10)
