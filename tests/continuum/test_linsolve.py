@@ -42,7 +42,9 @@ def test_face_laplacian_solver_matches_spsolve_for_changing_coefficients():
         vol = rng.uniform(0.1, 1.0, n)
         b = rng.normal(size=n)
         ref = sp.coo_matrix((v, (r, c)), shape=(n, n)).tocsr() + sp.diags(vol)
-        x = solver.solve(solver.matrix(v, vol), b)
+        data = solver.values(v, vol)
+        np.testing.assert_allclose(solver.to_csc(data).toarray(), ref.toarray(), rtol=1e-14, atol=0)
+        x = solver.solve(data, b)
         np.testing.assert_allclose(x, spla.spsolve(ref.tocsc(), b), rtol=1e-9, atol=1e-12 * np.abs(x).max())
     assert solver.factorisations == 3 and solver.fallbacks == 0
 

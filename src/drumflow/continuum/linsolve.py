@@ -13,7 +13,8 @@ iterations, while the fill-in of a 2D grid in a nested-dissection order is small
 
 * :class:`SymmetricPatternSolver` (SPD systems): the pattern is fixed when the grid is, so the
   symbolic analysis is done once and each step only refactorises the numbers. The values are
-  scattered into a fixed CSC structure (:meth:`SymmetricPatternSolver.matrix`), and the LDL^T
+  scattered into a fixed upper-triangular CSC structure (:meth:`SymmetricPatternSolver.values`),
+  and the LDL^T
   factorisation is QDLDL's (Stellato, Banjac, Goulart, Bemporad & Boyd 2020, OSQP; AMD ordering),
   refactorised with ``update``. If QDLDL is missing or a pivot vanishes, SuperLU (scipy) solves.
 * :func:`nested_dissection_order` + :class:`NonsymmetricSolver`: SuperLU on the matrix permuted
@@ -67,46 +68,56 @@ class SymmetricPatternSolver:
     """Repeated solves of SPD systems ``A x = b`` that share one sparsity pattern.
 
     ``rows, cols`` are the COO coordinates of the triplets an assembly kernel emits (their order
-    and count fixed for the run), ``n`` the unknowns; ``extra_diagonal`` adds the diagonal to the
-    pattern (a mass term, a pin). :meth:`matrix` sums triplet values (and a diagonal) into the
-    fixed CSC structure; :meth:`solve` factorises that matrix (numerically only, after the first
-    time) and solves.
+    and count fixed for the run, both ``(i, j)`` and ``(j, i)`` present with equal values), ``n`` the
+    unknowns; the diagonal is always in the pattern. :meth:`values` sums triplet values (and a
+    diagonal) into the data array of the fixed upper-triangular CSC structure; :meth:`solve`
+    factorises it (numerically only, after the first time) and solves.
     """
 
     def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int):
         self.n = int(n)
-        rows = np.concatenate([np.asarray(rows, np.int64), np.arange(self.n)])
-        cols = np.concatenate([np.asarray(cols, np.int64), np.arange(self.n)])
-        key = cols * self.n + rows                    # column-major: CSC order
+        rows = np.asarray(rows, np.int64)
+        cols = np.asarray(cols, np.int64)
+        self._upper = rows <= cols
+        r = np.concatenate([rows[self._upper], np.arange(self.n)])
+        c = np.concatenate([cols[self._upper], np.arange(self.n)])
+        key = c * self.n + r                          # column-major: CSC order
         uniq, slot = np.unique(key, return_inverse=True)
         self._slot = slot.astype(np.int64)
-        self._ntrip = rows.size - self.n
+        self._ntrip = r.size - self.n
         self.nnz = uniq.size
-        self.indices = (uniq % self.n).astype(np.int32)
-        self.indptr = np.searchsorted(uniq // self.n, np.arange(self.n + 1)).astype(np.int32)
+        self.indices = (uniq % self.n).astype(np.int64)
+        self.indptr = np.searchsorted(uniq // self.n, np.arange(self.n + 1)).astype(np.int64)
         self._diag_slot = self._slot[self._ntrip:]
         self._factor = None
         self.factorisations = 0
         self.fallbacks = 0
 
-    def matrix(self, vals: np.ndarray, diagonal: np.ndarray | float = 0.0) -> sp.csc_matrix:
-        """The CSC matrix of the triplet values ``vals`` plus ``diagonal`` (fixed pattern)."""
-        w = np.concatenate([np.asarray(vals, dtype=float), np.broadcast_to(np.asarray(diagonal, dtype=float), (self.n,))])
-        data = np.bincount(self._slot, weights=w, minlength=self.nnz)
-        return sp.csc_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+    def values(self, vals: np.ndarray, diagonal: np.ndarray | float = 0.0) -> np.ndarray:
+        """The upper-triangle CSC data of the triplet values ``vals`` plus ``diagonal``."""
+        w = np.concatenate([np.asarray(vals, dtype=float)[self._upper],
+                            np.broadcast_to(np.asarray(diagonal, dtype=float), (self.n,))])
+        return np.bincount(self._slot, weights=w, minlength=self.nnz)
 
     def diagonal_slots(self) -> np.ndarray:
-        """Positions of the diagonal entries in the CSC data array."""
+        """Positions of the diagonal entries in the data array."""
         return self._diag_slot
 
-    def solve(self, A: sp.csc_matrix, b: np.ndarray) -> np.ndarray:
-        """Solve ``A x = b`` for a matrix from :meth:`matrix` (the run's pattern)."""
+    def to_csc(self, data: np.ndarray) -> sp.csc_matrix:
+        """The full symmetric matrix of an upper-triangle data array."""
+        U = sp.csc_matrix((data, self.indices, self.indptr), shape=(self.n, self.n))
+        return (U + U.T - sp.diags(U.diagonal())).tocsc()
+
+    def solve(self, data: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Solve ``A x = b`` for the data array of a matrix from :meth:`values`."""
         if _qdldl is not None:
+            # QDLDL reads the CSC arrays of the upper triangle (no scipy conversion per step)
+            upper = _CSC(self.indptr, self.indices, np.ascontiguousarray(data, dtype=float), (self.n, self.n))
             try:
                 if self._factor is None:
-                    self._factor = _qdldl.Solver(A)
+                    self._factor = _qdldl.Solver(upper, upper=True)
                 else:
-                    self._factor.update(A)
+                    self._factor.update(upper, upper=True)
                 self.factorisations += 1
                 x = self._factor.solve(np.ascontiguousarray(b, dtype=float))
                 if np.isfinite(x).all():
@@ -114,7 +125,17 @@ class SymmetricPatternSolver:
             except ValueError:  # a vanishing pivot: not quasi-definite after all
                 self._factor = None
         self.fallbacks += 1
-        return spla.splu(A, permc_spec="MMD_AT_PLUS_A").solve(np.asarray(b, dtype=float))
+        return spla.splu(self.to_csc(data), permc_spec="MMD_AT_PLUS_A").solve(np.asarray(b, dtype=float))
+
+
+class _CSC:
+    """The attributes of a CSC matrix that QDLDL reads."""
+
+    __slots__ = ("indptr", "indices", "data", "shape", "nnz")
+
+    def __init__(self, indptr, indices, data, shape):
+        self.indptr, self.indices, self.data, self.shape = indptr, indices, data, shape
+        self.nnz = data.size
 
 
 class NonsymmetricSolver:

@@ -113,6 +113,20 @@ def snapped_surface_height(grid, fill: float) -> tuple[float, float, float]:
     return y_exact, y, float(fills[j])
 
 
+def initial_bed(solver, case, motion: str = "rest") -> tuple[float, float]:
+    """Fill the solver's drum to the case's fill (surface snapped to a cell face, bed in discrete
+    hydrostatic equilibrium); ``motion`` "rest" (the wall then turns under a bed at rest) or
+    "rigid" (the bed turns with the drum). Returns ``(realised fill, surface height [m])``."""
+    _, y_s, fill_real = snapped_surface_height(solver.grid, case.operation.fill)
+    solver.set_bed_at_rest(y_s)
+    if motion == "rigid":
+        phi0 = solver.state.phi.copy()
+        solver.set_rigid_motion()
+        solver.state.phi = phi0
+        solver.refresh()
+    return fill_real, y_s
+
+
 @dataclass
 class Setup:
     solver: Any
@@ -359,12 +373,7 @@ def run_continuum(case, log, settings: ContinuumSettings | None = None) -> Model
         if s.resume:
             log.info(f"continuum: no checkpoint at {ckpt}; starting afresh")
         y_exact, y_s, fill_real = snapped_surface_height(grid, case.operation.fill)
-        solver.set_bed_at_rest(y_s)
-        if s.initial_motion == "rigid":
-            phi0 = solver.state.phi.copy()
-            solver.set_rigid_motion()
-            solver.state.phi = phi0
-            solver.refresh()
+        initial_bed(solver, case, s.initial_motion)
         filled = grid.active & (solver.state.phi > 0)
         phi_bulk = float(np.sum(solver.state.phi[filled] * grid.volume[filled]) / np.sum(grid.volume[filled]))
         log.info(f"continuum: bed at rest ({s.initial_motion}), surface at y = {1e3 * y_s:.3g} mm (exact segment "

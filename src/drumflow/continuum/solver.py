@@ -434,11 +434,11 @@ class ContinuumSolver:
         Umy = phy * Usy + pfy * Ufy
         div = op.divergence(Umx, Umy, g.ax, g.ay, g.alpha, h)
         _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, bx, by)
-        P = self._face_solver.matrix(v)
+        P = self._face_solver.values(v)
         # pure Neumann problem: pin the cell of the largest diagonal (adds its diagonal again)
         dslot = self._face_solver.diagonal_slots()
-        pin = int(np.argmax(P.data[dslot]))
-        P.data[dslot[pin]] *= 2.0
+        pin = int(np.argmax(P[dslot]))
+        P[dslot[pin]] *= 2.0
         dp_vec = self._face_solver.solve(P, -(V * div)[act])
         dp = np.zeros(g.shape)
         dp[act] = dp_vec
@@ -507,7 +507,7 @@ class ContinuumSolver:
             return phi_adv
         V = np.where(act, g.volume, 1.0)
         _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-        A = self._face_solver.matrix(v * dt, V[act])
+        A = self._face_solver.values(v * dt, V[act])
         incr = np.zeros(g.shape)
         incr[act] = self._face_solver.solve(A, (V * (phi_adv - phi))[act])
         # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
