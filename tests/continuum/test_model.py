@@ -151,12 +151,6 @@ def test_guard_stops_on_mass_drift(tmp_path):
         api.run(case)
 
 
-def test_kinetic_theory_is_refused_with_the_reason(tmp_path):
-    case = _case(tmp_path, "kt", solid_stress="kinetic_theory")
-    with pytest.raises(cm.ContinuumRunError, match="kinetic theory"):
-        cm.run_continuum(case, api.RunLog())
-
-
 def test_schema_fills_model_continuum_and_rejects_bad_values():
     case = build_case({"model": {"kind": "continuum"}})
     assert isinstance(case.model.continuum, ContinuumSettings)

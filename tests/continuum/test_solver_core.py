@@ -55,9 +55,18 @@ def test_rigid_motion_and_wall_velocity():
 def test_options_and_refusals():
     o = SolverOptions()
     assert o.courant == 0.8 and o.acoustic_courant < 1 / math.sqrt(2)
-    kt = build_closures(ContinuumSettings(solid_stress="kinetic_theory"), GLASS, AIR)
-    with pytest.raises(ValueError, match="granular_temperature"):
-        ContinuumSolver(strip_grid(1, 4, 0.01), kt, 2500.0, 1.2, 1.8e-5)
-    jj = build_closures(ContinuumSettings(wall="johnson_jackson"), GLASS, AIR)
-    with pytest.raises(ValueError, match="johnson_jackson"):
-        ContinuumSolver(strip_grid(1, 4, 0.01), jj, 2500.0, 1.2, 1.8e-5)
+    # kinetic theory (granular temperature) and the Johnson-Jackson wall are supported
+    kt = build_closures(ContinuumSettings(solid_stress="kinetic_theory", wall="johnson_jackson"), GLASS, AIR)
+    S = ContinuumSolver(strip_grid(1, 4, 0.01), kt, 2500.0, 1.2, 1.8e-5)
+    assert S.state.theta.shape == S.grid.shape and not S.state.theta.any()
+    # an extra field other than the granular temperature is refused, naming it
+    import dataclasses
+
+    from drumflow.continuum.closures.base import SolidStressClosure, SolidStressSum
+
+    class _Other(SolidStressClosure):
+        extra_fields = ("porosity_memory",)
+
+    odd = dataclasses.replace(kt, solid_stress=SolidStressSum((_Other(),)))
+    with pytest.raises(ValueError, match="porosity_memory"):
+        ContinuumSolver(strip_grid(1, 4, 0.01), odd, 2500.0, 1.2, 1.8e-5)

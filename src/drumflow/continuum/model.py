@@ -199,12 +199,10 @@ def kinetic_energy(solver) -> float:
 
 def snapshot_arrays(solver) -> dict[str, np.ndarray]:
     """The output variables of the current state (float32, NaN outside the drum)."""
-    from .closures.base import SolidState
-
     st, g = solver.state, solver.grid
     act = g.active
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        diag = solver.stress.diagnostics(SolidState(phi=st.phi, shear_rate=st.shear_rate), st.p_s)
+        diag = solver.stress.diagnostics(solver.solid_state(st.phi, st.shear_rate), st.p_s)
     hydro = solver.rho_f * (solver.g[0] * g.xc[None, :] + solver.g[1] * g.yc[:, None])
     excess = st.p - hydro
     empty = act & (st.phi < 1e-3)
@@ -275,6 +273,10 @@ def read_checkpoint(path: Path, solver) -> dict:
     st = solver.state
     for f in dc_fields(st):
         if f.name in ("time", "steps"):
+            continue
+        if f.name == "theta" and "theta" not in arrays:
+            # a checkpoint written before the granular temperature was a field: Theta = 0
+            st.theta = np.zeros(st.phi.shape)
             continue
         a = arrays[f.name]
         if a.shape != st.phi.shape:

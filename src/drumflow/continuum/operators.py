@@ -451,11 +451,12 @@ def poisson_matrix(index, ax, ay, bx, by):
 
 
 @njit(cache=True)
-def _tangential_neighbour(index, ax, ay, eta_cell, j, i, dj, di):
+def _tangential_neighbour(index, ax, ay, eta_cell, j, i, dj, di, one_sided_walls=False):
     """Unknown index of the neighbour of (j, i) in direction (dj, di) for a tangential derivative:
     the neighbour if the face between is open and it carries solid stress (``eta > 0``); the cell
     itself (a one-sided difference) beyond a free surface (open face, ``eta = 0``: its velocity is a
-    phantom); -1 beyond a wall (the deviation velocity there is 0)."""
+    phantom); -1 beyond a wall (the deviation velocity there is 0), or, with ``one_sided_walls``
+    (a slip wall), the cell itself."""
     ny, nx = index.shape
     if di == 1:
         jj, ii, a = j, (i + 1) % nx, ax[j, (i + 1) % nx]
@@ -466,20 +467,36 @@ def _tangential_neighbour(index, ax, ay, eta_cell, j, i, dj, di):
     else:
         jj, ii, a = (j - 1) % ny, i, ay[j, i]
     if a <= 0.0:
-        return -1
+        return index[j, i] if one_sided_walls else -1
     if eta_cell[jj, ii] <= 0.0:
         return index[j, i]
     return index[jj, ii]
 
 
 @njit(cache=True)
-def stress_matrix(index, n_unknown, ax, ay, h, etax, etay, wall_area, wall_dist, wall_noslip, eta_cell):
+def _closed(ax, ay, j, i, dj, di):
+    """Whether the face of (j, i) towards (dj, di) is closed (a wall)."""
+    ny, nx = ax.shape
+    if di == 1:
+        return ax[j, (i + 1) % nx] <= 0.0
+    if di == -1:
+        return ax[j, i] <= 0.0
+    if dj == 1:
+        return ay[(j + 1) % ny, i] <= 0.0
+    return ay[j, i] <= 0.0
+
+
+@njit(cache=True)
+def stress_matrix(index, n_unknown, ax, ay, h, etax, etay, wall_area, wall_dist, wall_noslip, eta_cell,
+                  one_sided_walls=False):
     """COO triplets of MINUS the viscous force ``-sum_f a h sigma'.n_out`` on the deviation velocity
     ``(u', v')`` (unknowns ``index`` for u' and ``index + n_unknown`` for v'), with
     ``sigma' = eta (grad u + grad u^T - 2/3 div u I)``. On an x-face: ``t_x = eta (4/3 u_x - 2/3 v_y)``,
     ``t_y = eta (u_y + v_x)``; normal derivatives compact, tangential ones the mean of the two cells'
     central differences (0 beyond a wall, one-sided beyond a free surface). No-slip walls add ``eta A_w u'_c / delta`` (u' = 0 on the
-    wall); free-slip walls add nothing."""
+    wall); free-slip walls add nothing. ``one_sided_walls``: tangential derivatives are one-sided
+    beyond a wall too (a slip wall, e.g. Johnson-Jackson, whose deviation velocity is not 0 there:
+    then a linear velocity field, e.g. a rigid rotation, has its exact, stress-free gradient)."""
     ny, nx = index.shape
     cap = 64 * n_unknown + 16
     rows = np.empty(cap, np.int64)
@@ -515,16 +532,25 @@ def stress_matrix(index, n_unknown, ax, ay, h, etax, etay, wall_area, wall_dist,
                 # offsets: n-unknowns at L/R get coefficient for normal derivative
                 if d == 0:
                     on, ot = 0, N  # u is normal, v tangential
-                    nbL_p = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 1, 0)
-                    nbL_m = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, -1, 0)
-                    nbR_p = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 1, 0)
-                    nbR_m = _tangential_neighbour(index, ax, ay, eta_cell, j, i, -1, 0)
+                    nbL_p = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 1, 0, one_sided_walls)
+                    nbL_m = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, -1, 0, one_sided_walls)
+                    nbR_p = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 1, 0, one_sided_walls)
+                    nbR_m = _tangential_neighbour(index, ax, ay, eta_cell, j, i, -1, 0, one_sided_walls)
                 else:
                     on, ot = N, 0
-                    nbL_p = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 0, 1)
-                    nbL_m = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 0, -1)
-                    nbR_p = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 0, 1)
-                    nbR_m = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 0, -1)
+                    nbL_p = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 0, 1, one_sided_walls)
+                    nbL_m = _tangential_neighbour(index, ax, ay, eta_cell, jl, il, 0, -1, one_sided_walls)
+                    nbR_p = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 0, 1, one_sided_walls)
+                    nbR_m = _tangential_neighbour(index, ax, ay, eta_cell, j, i, 0, -1, one_sided_walls)
+                # a slip wall on one side only: the one-sided difference (q_c - q_m)/h, twice the
+                # halved central one (exact for a linear field)
+                fL = 1.0
+                fR = 1.0
+                if one_sided_walls:
+                    if _closed(ax, ay, jl, il, 1 - d, d) != _closed(ax, ay, jl, il, d - 1, -d):
+                        fL = 2.0
+                    if _closed(ax, ay, j, i, 1 - d, d) != _closed(ax, ay, j, i, d - 1, -d):
+                        fR = 2.0
                 # traction t on the face (normal from L to R), as linear combos:
                 # t_n = eta (4/3 dn_n - 2/3 dt_t), t_t = eta (dt_n + dn_t)
                 # dn_q = (q_R - q_L)/h ; dt_q = (q_Rp - q_Rm + q_Lp - q_Lm)/(4h)
@@ -540,14 +566,14 @@ def stress_matrix(index, n_unknown, ax, ay, h, etax, etay, wall_area, wall_dist,
                     rows[k] = r_n; cols[k] = R + on; vals[k] = sgn * cn * 4.0 / 3.0; k += 1
                     rows[k] = r_n; cols[k] = L + on; vals[k] = -sgn * cn * 4.0 / 3.0; k += 1
                     ct = -sgn * cn * (2.0 / 3.0) * 0.25
-                    for (nb, s2) in ((nbR_p, 1.0), (nbR_m, -1.0), (nbL_p, 1.0), (nbL_m, -1.0)):
+                    for (nb, s2) in ((nbR_p, fR), (nbR_m, -fR), (nbL_p, fL), (nbL_m, -fL)):
                         if nb >= 0:
                             rows[k] = r_n; cols[k] = nb + ot; vals[k] = s2 * ct; k += 1
                     # t_t part on tangential row: eta (dn_t + dt_n)
                     rows[k] = r_t; cols[k] = R + ot; vals[k] = sgn * cn; k += 1
                     rows[k] = r_t; cols[k] = L + ot; vals[k] = -sgn * cn; k += 1
                     ct = sgn * cn * 0.25
-                    for (nb, s2) in ((nbR_p, 1.0), (nbR_m, -1.0), (nbL_p, 1.0), (nbL_m, -1.0)):
+                    for (nb, s2) in ((nbR_p, fR), (nbR_m, -fR), (nbL_p, fL), (nbL_m, -fL)):
                         if nb >= 0:
                             rows[k] = r_t; cols[k] = nb + on; vals[k] = s2 * ct; k += 1
                 if k > cap - 64:

@@ -37,6 +37,29 @@ no solids and its velocity there relaxes to the fluid's; below ``phi_res`` it is
 (a phantom: its flux ``phi U`` is 0). Phantoms are kept out of the solid shear rate (phi-weighted
 Green-Gauss) and out of the solid stress (cells below ``phi_cfl = 1e-4`` carry none, and a
 tangential derivative next to them is one-sided, as at a free surface).
+
+Kinetic theory: the granular temperature ``Theta`` (``Fields.theta``) enters every
+:class:`SolidState` the solver builds (:meth:`ContinuumSolver.solid_state`; a bed at rest set up by
+:meth:`ContinuumSolver.set_bed_at_rest` has ``Theta = 0``, held by the frictional pressure alone).
+``granular_temperature = "algebraic"``: :meth:`ContinuumSolver.refresh` sets Theta to the closure's
+local equilibrium. ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
+
+    3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
+        = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
+
+(:mod:`.granular_temperature`: upwind advection with the solid face fluxes, point-implicit;
+conduction implicit; dissipation ``gamma(Theta^n)/Theta^n Theta^{n+1}`` and drag exchange implicit;
+production explicit and >= 0; Theta >= 0, 0 in empty cells; no-slip walls adiabatic, the
+Johnson-Jackson wall its Robin flux).
+
+Johnson-Jackson wall (002 eq 33, ``closures.wall.velocity_condition == "stress"``): the stress
+operator is free-slip at the wall (one-sided tangential derivatives) and the wall stress
+``tau_w = -C u_slip`` acts on the tangential solid velocity of the wall cut cells,
+``C = -tau_w(u^n)/u^n`` (collisional part ``~ sqrt(Theta)``, Coulomb part
+``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, point-implicit like the end-wall friction), the block
+``A_w C (I - n n^T)`` in the implicit system; the normal velocity is left to the closed cut faces.
+The implicit solid unknown is then ``u_s`` itself rather than its deviation from the rigid wall
+motion (a bed at rest is exactly stress-free); the fluid keeps its no-slip wall.
 """
 
 from __future__ import annotations
@@ -44,9 +67,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-
 from . import operators as op
 from .closures.base import SolidState
+from .closures.kinetic_theory import radial_distribution
+from .granular_temperature import advance_granular_temperature
 from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
@@ -89,14 +113,17 @@ class ContinuumSolver:
                  options: SolverOptions | None = None):
         self.grid = grid
         self.closures = closures
-        if closures.extra_fields:
-            raise ValueError(
-                f"this solver core transports no extra fields; closure needs {closures.extra_fields} "
-                "(kinetic theory is not wired in yet)"
-            )
-        if closures.wall.velocity_condition != "dirichlet":
-            raise ValueError(f"wall closure {closures.wall.name!r} is not supported yet (no_slip only)")
+        unsupported = [f for f in closures.extra_fields if f != "granular_temperature"]
+        if unsupported:
+            raise ValueError(f"this solver core transports only the granular temperature; closure needs {unsupported}")
+        if closures.wall.velocity_condition not in ("dirichlet", "stress"):
+            raise ValueError(f"wall closure {closures.wall.name!r}: velocity condition "
+                             f"{closures.wall.velocity_condition!r} is not supported (dirichlet or stress)")
         self.stress = closures.solid_stress
+        # the kinetic-theory term (carries Theta), its mode ("transport" / "algebraic") and the wall
+        self._kt = next((t for t in self.stress.terms if "granular_temperature" in t.extra_fields), None)
+        self.wall = closures.wall
+        self._jj_wall = closures.wall.velocity_condition == "stress"  # partial slip (Johnson-Jackson)
         self.drag = closures.drag
         self.end_walls = getattr(closures, "end_walls", None) or NoEndWalls()
         self.rho_s = float(rho_s)
@@ -127,6 +154,15 @@ class ContinuumSolver:
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
         self.wvx, self.wvy = walls.velocity(grid.wall_x, grid.wall_y)
         self.state = Fields.zeros(grid.shape)
+        # the walls hold the solids with no-slip, or (Johnson-Jackson) by a wall stress on a free-slip
+        # stress operator (_wall_friction_triplets); the fluid keeps its no-slip wall either way
+        self._solid_noslip = np.zeros_like(grid.wall_noslip) if self._jj_wall else grid.wall_noslip
+        # reference of the implicit solid velocity unknown: the rigid wall motion with no-slip walls
+        # (the deviation vanishes on them); zero with a slip wall, whose bed at rest is then exactly
+        # stress-free (the stress operator on cut cells is not exact for a rigid rotation)
+        z = np.zeros(grid.shape)
+        self._srefx, self._srefy = (z, z.copy()) if self._jj_wall else (self.urx, self.ury)
+        self._wall_rhs = None
         # cut cells below slave_alpha: velocity reconstructed from their faces after each step, and
         # (almost) no weight in the momentum interpolation of face velocities
         self._slaved = grid.active & (grid.alpha < self.opt.slave_alpha)
@@ -163,16 +199,28 @@ class ContinuumSolver:
         s.usy = np.where(g.ay > 0, self.walls.velocity(g.xc[None, :] + 0.0 * g.cy, yf)[1], 0.0)
         s.ufx, s.ufy = s.usx.copy(), s.usy.copy()
 
-    def pressure_of(self, phi, shear_rate) -> np.ndarray:
-        return np.asarray(self.stress.pressure(SolidState(phi=phi, shear_rate=shear_rate)), dtype=float)
+    def solid_state(self, phi, shear_rate, theta=None, div_u=0.0) -> SolidState:
+        """The :class:`SolidState` the closures read. With a closure that carries the granular
+        temperature, ``theta`` defaults to the state's ``theta`` when ``phi`` has the grid's shape
+        (else 0, e.g. the bed at rest of :meth:`hydrostatic_column`); without one it is ``None``."""
+        if self._kt is None:
+            theta = None
+        elif theta is None:
+            theta = self.state.theta if np.shape(phi) == self.state.theta.shape else 0.0
+        return SolidState(phi=phi, shear_rate=shear_rate, div_u=div_u, granular_temperature=theta)
+
+    def pressure_of(self, phi, shear_rate, theta=None) -> np.ndarray:
+        """Solid pressure [Pa] (``theta``: :meth:`solid_state`)."""
+        return np.asarray(self.stress.pressure(self.solid_state(phi, shear_rate, theta)), dtype=float)
 
     def invert_pressure(self, target: float, shear_rate: float = 0.0, lo: float | None = None) -> float:
-        """The ``phi`` at which the closure pressure equals ``target`` (bisection on (lo, phi_max))."""
+        """The ``phi`` at which the closure pressure equals ``target`` (bisection on (lo, phi_max));
+        kinetic theory at ``Theta = 0`` (only the frictional pressure)."""
         lo = 0.0 if lo is None else lo
         hi = self.phi_max
         for _ in range(200):
             mid = 0.5 * (lo + hi)
-            if float(self.pressure_of(np.array([mid]), np.array([shear_rate]))[0]) > target:
+            if float(self.pressure_of(np.array([mid]), np.array([shear_rate]), theta=0.0)[0]) > target:
                 hi = mid
             else:
                 lo = mid
@@ -182,7 +230,8 @@ class ContinuumSolver:
         """Discrete equilibrium of a settled layer of ``n_rows`` rows ending at ``top_row`` (rows
         above empty), gravity ``g_y < 0``: each y-face satisfies
         ``(p_s,U - p_s,D)/h = -(phi_U + phi_D)/2 (rho_s - rho_f) |g_y|`` exactly (the balance of the
-        face forces), solved row by row downwards. Returns ``(phi, p_s)`` per row, top first."""
+        face forces), solved row by row downwards. Returns ``(phi, p_s)`` per row, top first.
+        A bed at rest has ``Theta = 0``: with kinetic theory only the frictional pressure holds it."""
         dr = (self.rho_s - self.rho_f) * (-self.g[1]) * self.grid.h
         phis, ps = [], []
         phi_up, p_up = 0.0, 0.0
@@ -190,7 +239,8 @@ class ContinuumSolver:
             gam = 0.0 if shear_rates is None else float(shear_rates[k])
 
             def resid(ph):
-                return float(self.pressure_of(np.array([ph]), np.array([gam]))[0]) - p_up - 0.5 * (phi_up + ph) * dr
+                return (float(self.pressure_of(np.array([ph]), np.array([gam]), theta=0.0)[0]) - p_up
+                        - 0.5 * (phi_up + ph) * dr)
 
             lo, hi = 0.0, self.phi_max
             if resid(lo) > 0:
@@ -221,11 +271,15 @@ class ContinuumSolver:
         for k, row in enumerate(range(top, -1, -1)):
             phi[row, :] = phis[k]
         self.state.phi = np.where(g.active, phi, 0.0)
+        self.state.theta = np.zeros(g.shape)
         self.refresh()
 
     def refresh(self) -> None:
-        """Recompute p_s, eta and the shear rate from the current state (diagnostics)."""
+        """Recompute p_s, eta and the shear rate from the current state (diagnostics); with the
+        algebraic granular temperature also Theta (:meth:`_algebraic_temperature`)."""
         gamma = self._shear_rate(self.state.us, self.state.vs)
+        if self._kt is not None and self._kt.temperature == "algebraic":
+            self.state.theta = self._algebraic_temperature(gamma)
         ps, eta = self._stress(self.state.phi, gamma)
         self.state.shear_rate, self.state.p_s, self.state.eta = gamma, ps, eta
 
@@ -234,7 +288,7 @@ class ContinuumSolver:
     # ------------------------------------------------------------------------------------------
     def _shear_rate(self, u, v):
         g = self.grid
-        slip = g.wall_noslip > 0
+        slip = self._solid_noslip > 0  # wall value: the wall velocity (no-slip) or the cell's own (slip)
         wu = np.where(slip, self.wvx, u)
         wv = np.where(slip, self.wvy, v)
         w = np.maximum(self.state.phi, self.opt.phi_res)
@@ -250,9 +304,90 @@ class ContinuumSolver:
     def _stress(self, phi, gamma):
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             # I = gamma d / sqrt(p/rho) divides by a vanishing pressure in empty cells (-> mu_d)
-            res = self.stress.evaluate(SolidState(phi=phi, shear_rate=gamma))
+            res = self.stress.evaluate(self.solid_state(phi, gamma))
         act = self.grid.active
         return np.where(act, res.pressure, 0.0), np.where(act, np.nan_to_num(res.viscosity, posinf=1e300), 0.0)
+
+    # --- granular temperature and the Johnson-Jackson wall --------------------------------------
+    def _drag_coefficient(self) -> np.ndarray:
+        """The drag closure's K_fs at the current state (without the residual drag) [kg/(m^3 s)]."""
+        s = self.state
+        phie = np.maximum(s.phi, self.opt.phi_res)
+        slip = np.hypot(s.uf - s.us, s.vf - s.vs)
+        return np.where(self.grid.active, np.asarray(self.drag.coefficient(phie, slip), dtype=float), 0.0)
+
+    def _solid_divergence(self) -> np.ndarray:
+        """``div u_s`` [1/s] of the solid face velocities (the flux-carrying ones)."""
+        s, g = self.state, self.grid
+        return op.divergence(s.usx, s.usy, g.ax, g.ay, g.alpha, g.h)
+
+    def _algebraic_temperature(self, gamma) -> np.ndarray:
+        """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
+        production = dissipation + drag exchange) at the shear rate ``gamma``, the solid face
+        divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``)."""
+        s, g = self.state, self.grid
+        st = SolidState(phi=s.phi, shear_rate=gamma, div_u=self._solid_divergence())
+        with np.errstate(invalid="ignore", over="ignore"):
+            th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
+        ok = g.active & (s.phi >= self.opt.phi_cfl) & np.isfinite(th)
+        return np.where(ok, np.maximum(th, 0.0), 0.0)
+
+    def wall_slip(self) -> np.ndarray:
+        """Signed tangential slip ``(u_s - u_rigid) . t`` [m/s] of the wall cells, ``t = (-n_y, n_x)``
+        (the rigid motion at the cell centroid, the convention of the no-slip stress operator,
+        whose deviation velocity vanishes on the wall); 0 in cells without wall."""
+        s, g = self.state, self.grid
+        ut = -(s.us - self.urx) * g.wall_ny + (s.vs - self.ury) * g.wall_nx
+        return np.where(g.wall_area > 0, ut, 0.0)
+
+    def _wall_friction_triplets(self, r, c, v):
+        """Johnson-Jackson wall (002 eq 33) in the implicit solid stress system: the wall stress
+        ``tau_w = -C u_slip`` on the tangential deviation velocity of every wall cut cell holding
+        solids, ``C = -tau_w(u^n)/u^n`` from the closure's ``johnson_jackson_shear_stress`` (the
+        collisional part ``pi/6 sqrt(3) phi_spec (phi/phi_max) rho_s g0 sqrt(Theta)`` and the
+        regularised Coulomb part ``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, ``N_f`` the cell's solid
+        pressure; point-implicit, as the end-wall friction). The force ``-A_w C (I - n n^T) u'`` adds
+        ``A_w C (I - n n^T)`` to the 2x2 block of the cell; the normal velocity is left alone (the
+        cut-cell apertures close the wall). The unknown is ``u - u_ref`` (``u_ref = 0``): the slip
+        ``u - u_rigid`` puts ``A_w C (I - n n^T)(u_rigid - u_ref)`` on the right-hand side
+        (``self._wall_rhs``)."""
+        s, g, o = self.state, self.grid, self.opt
+        m = g.active & (g.wall_area > 0) & (s.phi > o.phi_cfl)
+        self._wall_rhs = None
+        if not m.any():
+            return r, c, v
+        ut = np.abs(self.wall_slip()[m])
+        ut = np.maximum(ut, 1e-30)  # tau_w is odd in the slip: C = -tau_w(|u|)/|u|, finite at u = 0
+        phi = s.phi[m]
+        g0 = radial_distribution(phi, self.wall.phi_max, 1e-6)
+        theta = s.theta[m] if self._kt is not None else np.zeros_like(phi)
+        tau = np.asarray(self.wall.shear_stress(ut, phi, theta, g0, s.p_s[m]), dtype=float)
+        coef = g.wall_area[m] * np.maximum(-tau / ut, 0.0)
+        nx_, ny_ = g.wall_nx[m], g.wall_ny[m]
+        me = self.index[m]
+        N = self.n
+        rows = np.concatenate([me, me + N, me, me + N])
+        cols = np.concatenate([me, me + N, me + N, me])
+        vals = np.concatenate([coef * ny_ * ny_, coef * nx_ * nx_, -coef * nx_ * ny_, -coef * nx_ * ny_])
+        dx, dy = (self.urx - self._srefx)[m], (self.ury - self._srefy)[m]
+        self._wall_rhs = np.zeros(2 * N)
+        np.add.at(self._wall_rhs, me, coef * (ny_ * ny_ * dx - nx_ * ny_ * dy))
+        np.add.at(self._wall_rhs, me + N, coef * (nx_ * nx_ * dy - nx_ * ny_ * dx))
+        return np.concatenate([r, rows]), np.concatenate([c, cols]), np.concatenate([v, vals])
+
+    def _advance_temperature(self, dt, phi_old, k_fs) -> None:
+        """Theta^{n+1} by :func:`.granular_temperature.advance_granular_temperature` (transport),
+        with the step's solid face fluxes (first-order upwind in ``phi_old``), its shear rate (the
+        old state's, as the stress of the step) and the divergence of the new solid face velocities."""
+        s, g = self.state, self.grid
+        phx_up, phy_up = op.muscl_face_values(phi_old, s.usx, s.usy, g.ax, g.ay, False)
+        Qx, Qy = g.ax * g.h * s.usx * phx_up, g.ay * g.h * s.usy * phy_up
+        s.theta = advance_granular_temperature(
+            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), 0.5 * s.shear_rate * s.shear_rate, k_fs,
+            self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
+            wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
+            linear_solver=self._face_solver,
+        )
 
     def wave_speed(self, phi, gamma) -> np.ndarray:
         """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s], by a one-sided difference."""
@@ -372,15 +507,19 @@ class ContinuumSolver:
         eta_t = np.where(phi > o.phi_cfl, s.eta, 0.0)
         etax, etay = op.face_harmonic(eta_t, g.ax, g.ay)
         r, c, v = op.stress_matrix(self.index, n, g.ax, g.ay, h, etax, etay, g.wall_area, g.wall_dist,
-                                   g.wall_noslip, eta_t)
+                                   self._solid_noslip, eta_t, self._jj_wall)
+        if self._jj_wall:  # partial slip: the Johnson-Jackson wall stress, point-implicit
+            r, c, v = self._wall_friction_triplets(r, c, v)
         diag = (V * A_eff)[act]
-        rhs = np.concatenate([(V * (rsu - A_eff * self.urx))[act], (V * (rsv - A_eff * self.ury))[act]])
+        rhs = np.concatenate([(V * (rsu - A_eff * self._srefx))[act], (V * (rsv - A_eff * self._srefy))[act]])
+        if self._wall_rhs is not None:
+            rhs = rhs + self._wall_rhs
         two_n = np.arange(2 * n)
         sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
                                             np.concatenate([v, diag, diag]), rhs)
         us_star = np.zeros(g.shape); vs_star = np.zeros(g.shape)
-        us_star[act] = sol[:n] + self.urx[act]
-        vs_star[act] = sol[n:] + self.ury[act]
+        us_star[act] = sol[:n] + self._srefx[act]
+        vs_star[act] = sol[n:] + self._srefy[act]
         uf_star = np.where(act, (bfu + K * us_star) / A_f, 0.0)
         vf_star = np.where(act, (bfv + K * vs_star) / A_f, 0.0)
 
@@ -476,6 +615,8 @@ class ContinuumSolver:
         if o.implicit_solid_pressure:
             phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
         s.phi = phi_adv
+        if self._kt is not None and self._kt.temperature == "transport":
+            self._advance_temperature(dt, phi, np.where(act, K - k_res, 0.0))
         s.time += dt
         s.steps += 1
         self.last_dt = dt
