@@ -41,10 +41,10 @@ from .surface import measure_surface
 
 ALIASES = {
     "phi": ("solid_fraction", "phi_s", "alpha_s", "alpha_solid"),
-    "ux": ("velocity_x", "u_s_x", "us_x", "solid_velocity_x"),
-    "uy": ("velocity_y", "u_s_y", "us_y", "solid_velocity_y"),
+    "ux": ("velocity_x", "u_s_x", "us_x", "solid_velocity_x", "u_s"),   # u_s, v_s: drumflow's fields.nc
+    "uy": ("velocity_y", "u_s_y", "us_y", "solid_velocity_y", "v_s"),
     "theta": ("granular_temperature", "theta_s", "Theta"),
-    "pore": ("pore_pressure", "fluid_pressure_excess", "fluid_pressure"),
+    "pore": ("pore_pressure", "fluid_pressure_excess", "p_f_excess", "fluid_pressure"),
 }
 
 
