@@ -58,3 +58,21 @@ def test_nonsymmetric_solver_matches_spsolve():
     perm = rng.permutation(n)
     x = linsolve.NonsymmetricSolver(perm).solve_coo(A.row, A.col, A.data, b)
     np.testing.assert_allclose(x, spla.spsolve(A.tocsc(), b), rtol=1e-10)
+
+
+def test_nonsymmetric_solver_decouples_unknowns_without_off_diagonal_entries():
+    """Half the unknowns carry only a diagonal (cells without solid stress): same answer as
+    spsolve on the whole system."""
+    rng = np.random.default_rng(4)
+    n = 80
+    A = (sp.random(n, n, density=0.1, random_state=5) + sp.diags(rng.uniform(1, 2, n) * 5)).tolil()
+    lone = rng.choice(n, n // 2, replace=False)
+    for i in lone:
+        d = A[i, i]
+        A[i, :] = 0
+        A[:, i] = 0
+        A[i, i] = d
+    A = A.tocoo()
+    b = rng.normal(size=n)
+    x = linsolve.NonsymmetricSolver(rng.permutation(n)).solve_coo(A.row, A.col, A.data, b)
+    np.testing.assert_allclose(x, spla.spsolve(A.tocsc(), b), rtol=1e-10)

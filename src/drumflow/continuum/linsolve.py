@@ -150,11 +150,31 @@ class NonsymmetricSolver:
         self.diag_pivot_thresh = float(diag_pivot_thresh)
 
     def solve_coo(self, rows: np.ndarray, cols: np.ndarray, vals: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Solve the system of COO triplets (duplicates summed) for ``b``."""
-        inv = self.inverse
+        """Solve the system of COO triplets (duplicates summed) for ``b``. Unknowns that appear in
+        no off-diagonal entry (cells without solid stress: empty ones, most of the drum) are
+        decoupled, ``x_i = b_i / a_ii``; SuperLU factorises the rest, in the nested-dissection order
+        restricted to them."""
         n = self.perm.size
-        Ap = sp.csc_matrix((vals, (inv[rows], inv[cols])), shape=(n, n))
-        lu = spla.splu(Ap, permc_spec="NATURAL", diag_pivot_thresh=self.diag_pivot_thresh)
+        rows = np.asarray(rows, dtype=np.int64)
+        cols = np.asarray(cols, dtype=np.int64)
+        vals = np.asarray(vals, dtype=float)
+        b = np.asarray(b, dtype=float)
+        off = (rows != cols) & (vals != 0.0)
+        coupled = np.zeros(n, dtype=bool)
+        coupled[rows[off]] = True
+        coupled[cols[off]] = True
         x = np.empty(n)
-        x[self.perm] = lu.solve(np.asarray(b, dtype=float)[self.perm])
+        free = ~coupled
+        if free.any():
+            on = rows == cols
+            diag = np.bincount(rows[on], weights=vals[on], minlength=n)
+            x[free] = b[free] / diag[free]
+        order = self.perm[coupled[self.perm]]
+        if order.size:
+            local = np.full(n, -1, dtype=np.int64)
+            local[order] = np.arange(order.size)
+            keep = coupled[rows]   # an entry of a coupled row has a coupled column too
+            A = sp.csc_matrix((vals[keep], (local[rows[keep]], local[cols[keep]])), shape=(order.size, order.size))
+            lu = spla.splu(A, permc_spec="NATURAL", diag_pivot_thresh=self.diag_pivot_thresh)
+            x[order] = lu.solve(b[order])
         return x

@@ -19,14 +19,15 @@ Time step (fractional step on the mixture volume flux, pressure increment form):
    has ``f = 0`` on every face, hence no spurious motion), reconstructed to cells;
 4. predictor with implicit drag and implicit full-tensor solid stress: the fluid momentum is
    eliminated cell by cell (``u_f = (b_f + K u_s)/A_f``), which leaves one sparse system for the
-   solid deviation velocity ``u_s - u_rigid`` (SuperLU through scipy); the upwind momentum
+   solid deviation velocity ``u_s - u_rigid`` (direct, :mod:`.linsolve`); the upwind momentum
    advection and the fluid viscosity are point-implicit (their diagonal implicit);
 5. face velocities by momentum interpolation (Rhie-Chow with the drag-coupled 2x2 face inverse
    ``M_f^-1``, phase-fraction weighted, plus ``face_memory`` times the previous face/cell
    mismatch), then a Poisson equation for the pressure increment ``dp`` that makes the mixture
    face flux divergence free: ``sum_f a beta_f (dp_i - dp_nb) = -V div(U_mix*)``,
    ``beta = [phi, phi_f] M_f^-1 [phi, phi_f]^T > 0`` at any packing (the coupling that stays
-   stable at close packing: beta tends to the mixture ``dt/rho_mix`` when drag dominates);
+   stable at close packing: beta tends to the mixture ``dt/rho_mix`` when drag dominates; QDLDL,
+   :mod:`.linsolve`);
 6. the solid fraction is advected with the corrected solid face velocities (SSP-RK2, van Leer,
    bounded in ``[0, phi_max]``, conservative on merged cut cells, :mod:`.operators`).
 
