@@ -79,7 +79,7 @@ def kinetic_coefficients(closure, phi):
 
 def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs, closure, grid, *,
                                  index=None, phi_cfl=1e-4, wall=None, wall_slip=None,
-                                 theta_floor=THETA_FLOOR, linear_solver=None) -> np.ndarray:
+                                 theta_floor=THETA_FLOOR, linear_solver=None, rate_cap=np.inf) -> np.ndarray:
     """Theta after one step ``dt`` of 002 eq 14 (module docstring) [m^2/s^2].
 
     ``theta``: Theta^n; ``phi``: the solid fraction at the end of the step; ``Qx, Qy``: solid
@@ -90,7 +90,12 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     Johnson-Jackson wall adds its Robin flux with the signed tangential slip ``wall_slip`` [m/s] of
     the wall cells; any other: zero flux); ``index`` the unknown of every active cell (-1 elsewhere);
     ``linear_solver`` a :class:`.linsolve.SymmetricPatternSolver` of the grid's face pattern for the
-    (SPD) conduction system, else SuperLU on the assembled matrix.
+    (SPD) conduction system, else SuperLU on the assembled matrix; ``rate_cap`` [1/s] bounds
+    ``|div u|`` (and ``sqrt(2 D':D')``) in the production, compression work and dissipation -- the
+    solver passes its shear-rate cap, the bound its closures see for ``gamma_dot``: the face-velocity
+    divergence of a sliver cut cell (volume fraction ~1e-2) reaches 1e3-1e4 1/s, and the bulk
+    production ``lambda (div u)^2`` it feeds raised Theta tenfold per step (the 004 drum at
+    l/R = 1/20; validation/continuum_004_trends/README.md). Default: no cap.
     """
     g = grid
     act = g.active
@@ -104,8 +109,9 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     th = np.where(live, np.maximum(np.asarray(theta, dtype=float), 0.0), 0.0)
     s_n = np.sqrt(th)
     s_p = np.sqrt(np.maximum(th, theta_floor))
-    div_u = np.broadcast_to(np.asarray(div_u, dtype=float), shape)
-    strain_sq = np.maximum(np.broadcast_to(np.asarray(strain_sq, dtype=float), shape), 0.0)
+    div_u = np.clip(np.broadcast_to(np.asarray(div_u, dtype=float), shape), -rate_cap, rate_cap)
+    strain_sq = np.minimum(np.maximum(np.broadcast_to(np.asarray(strain_sq, dtype=float), shape), 0.0),
+                           0.5 * rate_cap * rate_cap)
     k_fs = np.maximum(np.broadcast_to(np.asarray(k_fs, dtype=float), shape), 0.0)
     rho_s = closure.rho_s
     V = np.where(act, g.volume, 1.0)

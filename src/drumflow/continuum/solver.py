@@ -387,7 +387,7 @@ class ContinuumSolver:
             s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), 0.5 * s.shear_rate * s.shear_rate, k_fs,
             self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
             wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
-            linear_solver=self._face_solver,
+            linear_solver=self._face_solver, rate_cap=self.shear_rate_cap,
         )
 
     def wave_speed(self, phi, gamma) -> np.ndarray:
