@@ -1,10 +1,9 @@
 """The ``continuum`` model runner (drumflow.continuum.model): result folder, resume, guard, schema.
 
 All runs use a tiny mesh (l/R = 1/8: 224 active cells) and 0.2 s of the 001 drum at 10 rpm, with
-closures known to be stable in a turning drum: mu(I) with the 001 eq 11 pressure alone and
-E_r = 0.05 Pa (``pressure_model = "eq11"``, ``e_r_pa = 0.05``). With the default closures
-(eq11_shear, the printed E_r, dilatancy_phi_c = phi_min) the solver currently blows up in a turning
-drum (docs/models.md, "Known limitations"). Progress bars are off.
+mu(I) and the 001 eq 11 pressure alone (``pressure_model = "eq11"``, ``e_r_pa = 0.05``): the
+cheapest closure set, fixed here so that the runner tests do not move when the model's defaults do.
+Progress bars are off.
 """
 
 from __future__ import annotations
