@@ -1,7 +1,7 @@
 """Validation of the continuum model against 001 Table I (dynamic angle of repose, 75 mm drum, 30 mm
 long, 2 mm beads, fill 0.25): mu(I) runs of dry glass at 5, 10 and 20 rpm, submerged glass at 10
 rpm, POM and steel dry at 10 rpm, plus glass at 10 rpm without end-wall friction (the 2D model
-alone) and the kinetic-theory + Schaeffer closure (reported as not run while the solver refuses it).
+alone) and the kinetic-theory + Schaeffer closure (reported beside, not a target).
 
 Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``); its result folder
 lands in ``out/<name>/``. The script writes ``table.md``, ``table.csv`` and ``table1.png`` here.
