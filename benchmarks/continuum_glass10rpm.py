@@ -113,6 +113,7 @@ def main(argv=None) -> int:
     if args.quick:
         lr, args.steps, args.warmup = 0.1, min(args.steps, 20), min(args.warmup, 5)
 
+    import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
     import numba
 
     print(f"processor: {cpu_model()}; {os.cpu_count()} CPUs; numba threads available: "

@@ -107,6 +107,7 @@ def timed(threads: int, steps: int, rebuild: bool) -> dict:
 
 
 def main(argv=None) -> int:
+    import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
     import numba
 
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -123,7 +124,7 @@ def main(argv=None) -> int:
         pass
     n_all = numba.config.NUMBA_NUM_THREADS
     print(f"processor: {cpu}; os.cpu_count() = {os.cpu_count()}; numba threads available: {n_all}; "
-          f"threading layer: {numba.config.THREADING_LAYER}")
+          f"threading layer: {numba.config.THREADING_LAYER} (priority {' '.join(numba.config.THREADING_LAYER_PRIORITY)})")
     print(f"load average before: {os.getloadavg()}")
     results = []
     first = True
@@ -138,7 +139,7 @@ def main(argv=None) -> int:
               f"{r['torque']:.3g} N m; initial state from {r['state']}", flush=True)
     peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     print(f"peak RSS {peak_mb:.0f} MB (whole process: Python, Numba/LLVM and the engine)")
-    print(f"load average after: {os.getloadavg()}")
+    print(f"load average after: {os.getloadavg()}; threading layer used: {numba.threading_layer()}")
     out = {"case": "glass20k", "particle_steps_per_s_1": results[0]["rate"],
            "particle_steps_per_s_all": results[-1]["rate"], "peak_rss_mb": peak_mb}
     print(json.dumps(out))

@@ -158,10 +158,10 @@ def _pair_rows(pos, rad, skin, z_period, lo, counts, size, cells, start, members
     return 0
 
 
-@njit(cache=True, fastmath=False, error_model="numpy")
+@njit(cache=True, fastmath=False, parallel=True, error_model="numpy")
 def _sort_rows(row_start, partner):
     n = row_start.shape[0] - 1
-    for i in range(n):
+    for i in prange(n):  # rows are independent: race-free, the same result for any thread count
         # insertion sort: rows are short (a few tens) and distinct, the result is np.sort's
         for p in range(row_start[i] + 1, row_start[i + 1]):
             v = partner[p]
