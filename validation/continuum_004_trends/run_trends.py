@@ -15,6 +15,7 @@ through the drum centre normal to the fitted free surface (the angle of the anal
 ``angle_of_repose_deg``) and writes ``table.md``, ``table.csv``, ``profiles.csv`` and ``trends.png``.
 
     python validation/continuum_004_trends/run_trends.py [--mesh 15] [--duration 6] [--only e095_base]
+        [--set internal_friction_angle_deg=35 wall=johnson_jackson ...] [--outdir hypotheses/a35]
 
 Out of the default test run (about a minute per case at l/R = 1/15 on 2 cores).
 """
@@ -32,6 +33,10 @@ from pathlib import Path
 import numpy as np
 
 HERE = Path(__file__).resolve().parent
+#: where table.md, table.csv, profiles.csv, trends.png and out/ go (``--outdir``)
+OUTDIR = HERE
+#: the ``--set`` overrides of this invocation (named in table.md's header)
+OVERRIDES: dict = {}
 
 #: 004 Table 1 / section 2
 R_004 = 0.215 / 2.0
@@ -53,11 +58,29 @@ RUNS = {
 }
 
 
-def case_dict(e, rpm, mesh, duration, out):
-    cont = {"solid_stress": "kinetic_theory", "frictional": "schaeffer", "granular_temperature": "transport",
-            "wall": "no_slip", "end_walls": "none", "packing_limit": PACKING_LIMIT_004,
-            "restitution_coefficient": e, "cell_size_over_radius": 1.0 / mesh, "duration_s": duration,
-            "stop_at_steady": True, "steady_settle_s": 1.0, "progress": False}
+#: [model.continuum] of every run unless ``--set`` overrides a key (drumflow's defaults otherwise)
+BASE_SETTINGS = {"solid_stress": "kinetic_theory", "frictional": "schaeffer", "granular_temperature": "transport",
+                 "wall": "no_slip", "end_walls": "none", "packing_limit": PACKING_LIMIT_004}
+
+
+def parse_value(text):
+    """``--set`` value: bool, int, float or string."""
+    low = text.lower()
+    if low in ("true", "false"):
+        return low == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def case_dict(e, rpm, mesh, duration, out, overrides=None):
+    cont = dict(BASE_SETTINGS)
+    cont.update({"restitution_coefficient": e, "cell_size_over_radius": 1.0 / mesh, "duration_s": duration,
+                 "stop_at_steady": True, "steady_settle_s": 1.0, "progress": False})
+    cont.update(overrides or {})
     return {
         "drum": {"radius_m": R_004},
         "material": {"name": "soybean"},
@@ -155,17 +178,17 @@ def active_cells_theta(fields_nc, omega, frac=0.25, phi_min=0.3):
             float(th[dense & ~m].mean()) if (dense & ~m).any() else float("nan"))
 
 
-def run_one(name, mesh, duration):
+def run_one(name, mesh, duration, outdir=HERE, overrides=None):
     from drumflow import api
     from drumflow.case import build_case
     from drumflow.result import RunStopped
 
     e, rpm = RUNS[name]
-    out = HERE / "out" / name
+    out = outdir / "out" / name
     row = {"run": name, "e": e, "rpm": round(rpm, 2), "mesh": f"1/{mesh:g}"}
     t0 = time.time()
     try:
-        result = api.run(build_case(case_dict(e, rpm, mesh, duration, out)))
+        result = api.run(build_case(case_dict(e, rpm, mesh, duration, out, overrides)))
     except (RunStopped, ValueError, RuntimeError) as exc:
         row.update(status="failed", wall_s=round(time.time() - t0, 1), note=str(exc).splitlines()[0][:200])
         return row, None
@@ -247,13 +270,16 @@ def trend_lines(rows):
 
 
 def write_table(rows, mesh):
-    with open(HERE / "table.csv", "w", newline="") as fh:
+    with open(OUTDIR / "table.csv", "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=KEYS, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
-    lines = [f"Continuum model (kinetic theory, Theta transport, + Schaeffer; no-slip wall; no end walls) on the "
-             f"004 drum (D = 215 mm, fill 18.81 %, soybean 6.2 mm, packing limit 0.6); mesh l/R = 1/{mesh:g}; "
+    settings = dict(BASE_SETTINGS)
+    settings.update(OVERRIDES)
+    lines = [f"Continuum model on the 004 drum (D = 215 mm, fill 18.81 %, soybean 6.2 mm); mesh l/R = 1/{mesh:g}; "
              f"{platform.processor() or platform.machine()}, {time.strftime('%Y-%m-%d')}", "",
+             "[model.continuum] (other keys: drumflow's defaults): "
+             + ", ".join(f"{k} = {v!r}" for k, v in settings.items()), "",
              "| run | e | rpm | angle [deg] | frame std [deg] | flowing depth [mm] | interface depth, centre normal [mm] | "
              "mean Theta active, normal [m^2/s^2] | max Theta normal [m^2/s^2] | Theta(interface)/max | "
              "mean Theta active cells [m^2/s^2] | steady | sim s | wall s | note |",
@@ -268,12 +294,12 @@ def write_table(rows, mesh):
             f"{fmt(r.get('wall_s'), '.0f')} | {r.get('note', '')} |")
     lines += ["", "Trends (004's own values are only in its Figs. 5, 7, 9, 10; the OCR text gives no numbers):", ""]
     lines += trend_lines(rows)
-    (HERE / "table.md").write_text("\n".join(lines) + "\n")
+    (OUTDIR / "table.md").write_text("\n".join(lines) + "\n")
     print("\n".join(lines), flush=True)
 
 
 def write_profiles(profiles):
-    with open(HERE / "profiles.csv", "w", newline="") as fh:
+    with open(OUTDIR / "profiles.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["run", "z_mm", "phi", "u_t_lab_m_s", "u_drum_frame_m_s", "theta_m2_s2", "shear_rate_1_s"])
         for name, p in profiles.items():
@@ -285,7 +311,7 @@ def write_profiles(profiles):
 
 def read_profiles():
     profiles = {}
-    with open(HERE / "profiles.csv") as fh:
+    with open(OUTDIR / "profiles.csv") as fh:
         for r in csv.DictReader(fh):
             p = profiles.setdefault(r["run"], {"z": [], "theta": [], "u_t": []})
             p["z"].append(1e-3 * float(r["z_mm"]))
@@ -331,7 +357,7 @@ def write_figure(rows, profiles):
         a.set_title(title + "\n(dashed: zero-velocity depth)", fontsize=9)
         a.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(HERE / "trends.png", dpi=110)
+    fig.savefig(OUTDIR / "trends.png", dpi=110)
 
 
 def main():
@@ -340,9 +366,19 @@ def main():
     ap.add_argument("--duration", type=float, default=6.0, help="longest simulated time per run [s]")
     ap.add_argument("--only", nargs="*", default=None, help="run only these names")
     ap.add_argument("--figure-only", action="store_true", help="redraw trends.png from table.csv and profiles.csv")
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
+                    help="override a [model.continuum] key of every run (e.g. internal_friction_angle_deg=35)")
+    ap.add_argument("--outdir", default=None, help="folder for the tables, profiles, figure and out/ (default: here)")
     args = ap.parse_args()
+    global OUTDIR
+    if args.outdir:
+        OUTDIR = Path(args.outdir).resolve()
+        OUTDIR.mkdir(parents=True, exist_ok=True)
+    for kv in args.set:
+        key, _, val = kv.partition("=")
+        OVERRIDES[key.strip()] = parse_value(val.strip())
     if args.figure_only:
-        with open(HERE / "table.csv") as fh:
+        with open(OUTDIR / "table.csv") as fh:
             rows = [{k: (float(v) if k in ("e", "rpm", "angle_deg", "interface_depth_normal_mm") and v else v)
                      for k, v in r.items()} for r in csv.DictReader(fh)]
         write_figure(rows, read_profiles())
@@ -350,7 +386,7 @@ def main():
     names = args.only or list(RUNS)
     rows, profiles = [], {}
     for name in names:
-        row, prof = run_one(name, args.mesh, args.duration)
+        row, prof = run_one(name, args.mesh, args.duration, OUTDIR, OVERRIDES)
         rows.append(row)
         if prof is not None:
             profiles[name] = prof
