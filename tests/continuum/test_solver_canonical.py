@@ -219,13 +219,15 @@ def _surface_angle_deg(S):
 
 @pytest.mark.slow
 def test_first_drum_run_rolls_and_conserves_mass():
-    """001 drum (R = 75 mm), dry glass, 10 rpm, 25 % fill, l/R = 1/10, mu(I) with eq11_shear and
-    the printed E_r, but dilatancy_phi_c = 0.60 (with the default 0.57 a bed at rest sits at
-    phi ~ 0.5702 > phi_c, where the floored gap makes the shear pressure explode: see
-    docs/models.md). From rest, after 0.6 s: the surface has risen towards +x
-    (SPEC convention) beyond 10 deg, mass conserved to 1e-10, 0 <= phi <= phi_max. (A 2.5 s run
-    levels off near 19-20 deg, 001 measured 33.7 deg: not a validation.)"""
-    st = ContinuumSettings(dilatancy_phi_c=0.60)
+    """001 drum (R = 75 mm), dry glass, 10 rpm, 25 % fill, l/R = 1/10, the model's default mu(I)
+    closures (eq11_shear, dilatancy_phi_c = phi_max, E_r = 0.05 Pa; no drum length: no end-wall
+    friction, the 2D model alone). From rest,
+    after 0.6 s: the surface has risen towards +x (SPEC convention) beyond 10 deg (20.2 deg
+    measured), the solids move at less than 5 m/s, mass conserved to 1e-10, 0 <= phi <= phi_max.
+    (The angle at steady state is validated in validation/continuum_table1.) An earlier version
+    of this test used dilatancy_phi_c = 0.60, a setting under which dilute cells reach 100-300 m/s
+    and the surface at 0.6 s depends on round-off.)"""
+    st = ContinuumSettings()
     g = drum_grid(R, 1 / 10)
     om = 10 * 2 * math.pi / 60
     S = _solver(g, st, walls=WallMotion(omega=om))
@@ -242,3 +244,4 @@ def test_first_drum_run_rolls_and_conserves_mass():
     assert abs(S.state.solid_volume(g) / m0 - 1) < 1e-10
     assert S.state.phi.min() >= -1e-13 and S.state.phi.max() <= S.phi_max + 1e-13
     assert _surface_angle_deg(S) > 10.0
+    assert S.max_solid_speed() < 5.0

@@ -1,5 +1,5 @@
 """Kinematic mass balance through the centre line of a steady rolling bed
-(:mod:`drumflow.dem.kinematics`; derivation in docs/fragments/dem.md).
+(:mod:`drumflow.dem.kinematics`; derivation in docs/models.md, DEM kinematics).
 
 Analytic answers: Q_down = Q_up (steady state, no accumulation on either side of the line);
 Q_up = int phi omega_b r dr over the passive column (solid-body rotation); in the thin-layer,
@@ -49,11 +49,12 @@ def test_flux_of_a_rigidly_rotating_packed_column():
 
 @pytest.mark.slow
 def test_centre_line_mass_balance_of_a_rolling_bed(tmp_path):
-    """A periodic half-full rolling bed, R/d = 15, 10 rpm (Fr = 0.0034), 2.5 s (the steady part:
-    t >= 1 s, 31 snapshots). Measured (this machine, 2026-12): down/up = 1.00, up / column solid
-    body = 0.96, but up / (phi_b omega L^2 / 2) = 0.87: the thin-layer formula is 13 % high here
-    because of the layer depth (R^2 - r_0^2 = 0.975 L^2), the loose wall layer (column mean phi =
-    0.91 phi_b) and wall slip (omega_b = 0.965 omega); see docs/fragments/dem.md."""
+    """A periodic half-full rolling bed, R/d = 15, 10 rpm (Fr = 0.0034), 4 s (the steady part:
+    t >= 1 s, 61 snapshots; with 2.5 s and 31 snapshots down/up was 0.96, sampling noise).
+    Measured (this machine, 2026-12-14): down/up = 0.986, up / column solid body = 0.967, but
+    down / (phi_b omega L^2 / 2) = 0.877: the thin-layer formula is 12 % high here because of the
+    layer depth (R^2 - r_0^2 = 0.965 L^2), the loose wall layer (column mean phi below phi_b) and
+    wall slip (omega_b = 0.965 omega); see docs/models.md (DEM, kinematics)."""
     R, Lz, d, rpm = 0.03, 0.008, 0.002, 10.0
     case = build_case({
         "drum": {"radius_m": R, "length_m": Lz, "end_walls": "periodic"},
@@ -63,7 +64,7 @@ def test_centre_line_mass_balance_of_a_rolling_bed(tmp_path):
         "operation": {"speed_rpm": rpm, "fill": 0.5},
         "output": {"directory": str(tmp_path), "figures": False},
     })
-    s = DemSettings(duration_s=2.5, snapshot_interval_s=0.05, checkpoint_interval_s=10.0, settle_max_time_s=0.5,
+    s = DemSettings(duration_s=4.0, snapshot_interval_s=0.05, checkpoint_interval_s=10.0, settle_max_time_s=0.5,
                     settle_kinetic_energy_ratio=1e-3, progress=False)
     run_dem(case, RunLog(), s)
     omega = rpm * math.pi / 30

@@ -16,7 +16,7 @@ length), averaged over the snapshots. Its sign changes once, at the zero-velocit
 (r_0 = c + zeta_0). The down-flux Q_down = int max(q, 0) dzeta (the flowing layer) and the up-flux
 Q_up = int max(-q, 0) dzeta (the passive bed) are solid volumes per unit time and length [m^2/s].
 
-Analytic answers (docs/fragments/dem.md): steady state -> Q_down = Q_up; solid-body rotation of
+Analytic answers (docs/models.md, DEM kinematics): steady state -> Q_down = Q_up; solid-body rotation of
 the passive bed at packing phi_b -> Q_up = phi_b omega (R^2 - r_0^2) / 2
 = phi_b omega L^2 / 2 (1 - (2 c delta_0 + delta_0^2) / L^2), delta_0 = zeta_0 the layer depth at
 the centre; omega L^2 / 2 is the thin-layer limit.
