@@ -390,13 +390,16 @@ class ContinuumSolver:
             linear_solver=self._face_solver, rate_cap=self.shear_rate_cap,
         )
 
-    def wave_speed(self, phi, gamma) -> np.ndarray:
-        """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s], by a one-sided difference."""
+    def pressure_stiffness(self, phi, gamma) -> np.ndarray:
+        """``dp_s/dphi >= 0`` [Pa] by a one-sided difference (step 1e-7, kept below phi_max)."""
         eps = 1e-7
         p0 = self.pressure_of(phi, gamma)
         p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), gamma)
-        dp = np.maximum(p1 - p0, 0.0) / eps
-        return np.sqrt(dp / self.rho_s)
+        return np.maximum(p1 - p0, 0.0) / eps
+
+    def wave_speed(self, phi, gamma) -> np.ndarray:
+        """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s]."""
+        return np.sqrt(self.pressure_stiffness(phi, gamma) / self.rho_s)
 
     def time_step(self) -> float:
         s, g, o = self.state, self.grid, self.opt
@@ -445,8 +448,7 @@ class ContinuumSolver:
         phie = np.maximum(phi, o.phi_res)
         phif = 1.0 - phi
         k_res = rho_s * o.phi_res / o.tau_res
-        slip = np.hypot(s.uf - s.us, s.vf - s.vs)
-        K = np.where(act, np.asarray(self.drag.coefficient(phie, slip), dtype=float) + k_res, 0.0)
+        K = np.where(act, self._drag_coefficient() + k_res, 0.0)
         # end-wall friction: a point-implicit drag of the solids towards the rigid (wall) motion
         Kw = np.where(act & (phi > o.phi_cfl),
                       self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.urx, s.vs - self.ury)), 0.0)
@@ -637,10 +639,7 @@ class ContinuumSolver:
         s, g = self.state, self.grid
         act = g.active
         h = g.h
-        eps = 1e-7
-        p0 = self.pressure_of(phi, s.shear_rate)
-        p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), s.shear_rate)
-        stiff = np.where(act, np.maximum(p1 - p0, 0.0) / eps, 0.0)
+        stiff = np.where(act, self.pressure_stiffness(phi, s.shear_rate), 0.0)
         sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
         sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
         Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)

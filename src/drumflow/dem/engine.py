@@ -142,6 +142,13 @@ def _max_row(row_start):
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always")
+def _add6(acc, fx, fy, fz, tx, ty, tz):
+    """A contact's force and torque added to the running sums ``acc`` (fx, fy, fz, tx, ty, tz),
+    component by component in the order they arrive."""
+    return (acc[0] + fx, acc[1] + fy, acc[2] + fz, acc[3] + tx, acc[4] + ty, acc[5] + tz)
+
+
+@njit(cache=True, fastmath=False, error_model="numpy", inline="always")
 def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, vel, omg, rad, mass, force,
                     torque, wall_history, lifter_history, P_pw, geom, dt_hist, overlap_ratio, wall_torque,
                     inv_mass, inv_inertia, half_dt, n_lift, wp):
@@ -149,7 +156,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
     stored, the closing half kick (half_dt > 0). ``wp``: (omega, radius, length, lift_h, lift_ht, cw,
     sw, lift_far). (At most 30 arguments: a longer call is compiled as a *args call, which Numba
     cannot inline.)"""
-    fx, fy, fz, tx, ty, tz = sums
+    acc = sums
     omega, radius, length, lift_h, lift_ht, cw, sw, lift_far = wp
     m = mass[i]
     ai = rad[i]
@@ -164,12 +171,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
         wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
             nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, vwx, vwy, omega,
             wall_history, kw, P_pw, dt_hist)
-        fx += wfx
-        fy += wfy
-        fz += wfz
-        tx += wtx
-        ty += wty
-        tz += wtz
+        acc = _add6(acc, wfx, wfy, wfz, wtx, wty, wtz)
         drum_tz -= px * wfy - py * wfx + qz
         if delta / ai > worst:
             worst = delta / ai
@@ -189,12 +191,7 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
                 wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
                     nlaw, tlaw, rlaw, 0.0, 0.0, nz, delta, ai, m, vel, omg, i,
                     -w_omega * y, w_omega * x, w_omega, wall_history, kw, P_pw, dt_hist)
-                fx += wfx
-                fy += wfy
-                fz += wfz
-                tx += wtx
-                ty += wty
-                tz += wtz
+                acc = _add6(acc, wfx, wfy, wfz, wtx, wty, wtz)
                 if end_mode == ROTATING:
                     drum_tz -= x * wfy - y * wfx + qz
                 if delta / ai > worst:
@@ -214,17 +211,13 @@ def _walls_and_kick(nlaw, tlaw, rlaw, end_mode, lifters, i, sums, worst, pos, ve
                     wfx, wfy, wfz, wtx, wty, wtz, qz = _wall_contact(
                         nlaw, tlaw, rlaw, nx, ny, 0.0, delta, ai, m, vel, omg, i, -omega * py,
                         omega * px, omega, lifter_history, kl, P_pw, dt_hist)
-                    fx += wfx
-                    fy += wfy
-                    fz += wfz
-                    tx += wtx
-                    ty += wty
-                    tz += wtz
+                    acc = _add6(acc, wfx, wfy, wfz, wtx, wty, wtz)
                     drum_tz -= px * wfy - py * wfx + qz
                     if delta / ai > worst:
                         worst = delta / ai
                 else:
                     _clear_slot(lifter_history, kl)
+    fx, fy, fz, tx, ty, tz = acc
     overlap_ratio[i] = worst
     wall_torque[i] = drum_tz
     force[i, 0] = fx
