@@ -19,16 +19,22 @@ SPEC_KEYS = {"drumflow_version", "model", "regime", "froude", "froude_modified",
 runner = CliRunner()
 
 
-def test_run_default_case_is_the_continuum_drum_and_writes_the_full_result_folder(tmp_path):
-    """`drumflow run` without a case: the continuum model on the 001 glass drum (coarse mesh)."""
-    out = tmp_path / "res"
-    result = runner.invoke(app, ["run", "--out", str(out)])
-    assert result.exit_code == 0, result.output
+def _full_result_folder(out):
+    """The result folder's files (no half-written ones) and the SPEC keys; returns metrics.json."""
     names = {p.name for p in out.iterdir()}
     assert {"case.toml", "metrics.json", "fields.nc", "report.html", "log.txt", "figures"} <= names
     assert not [n for n in names if ".tmp-" in n]
     metrics = json.loads((out / "metrics.json").read_text())
     assert SPEC_KEYS <= set(metrics)
+    return metrics
+
+
+def test_run_default_case_is_the_continuum_drum_and_writes_the_full_result_folder(tmp_path):
+    """`drumflow run` without a case: the continuum model on the 001 glass drum (coarse mesh)."""
+    out = tmp_path / "res"
+    result = runner.invoke(app, ["run", "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    metrics = _full_result_folder(out)
     assert metrics["model"] == "continuum" and metrics["steady_state_reached"]
     assert metrics["froude"] == pytest.approx((10 * 2 * 3.141592653589793 / 60) ** 2 * 0.075 / 9.80665)
     assert 20.0 < metrics["angle_of_repose_deg"] < 45.0
@@ -42,11 +48,7 @@ def test_run_analytic_case_writes_the_full_result_folder(tmp_path):
     out = tmp_path / "res"
     result = runner.invoke(app, ["run", str(case), "--out", str(out)])
     assert result.exit_code == 0, result.output
-    names = {p.name for p in out.iterdir()}
-    assert {"case.toml", "metrics.json", "fields.nc", "report.html", "log.txt", "figures"} <= names
-    assert not [n for n in names if ".tmp-" in n]
-    metrics = json.loads((out / "metrics.json").read_text())
-    assert SPEC_KEYS <= set(metrics)
+    metrics = _full_result_folder(out)
     assert metrics["model"] == "analytic"
     # the glass drum of 001 at 10 rpm, fill 0.25: Fr = omega^2 R / g
     assert metrics["froude"] == pytest.approx((10 * 2 * 3.141592653589793 / 60) ** 2 * 0.075 / 9.80665)
