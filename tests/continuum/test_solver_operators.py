@@ -118,3 +118,26 @@ def test_stress_operator_vanishes_for_simple_shear_with_uniform_eta_in_the_inter
     assert np.allclose(f[:, 1:-1, :], 0.0, atol=1e-12)
     # the top row: the shear traction eta G h per cell leaves through the free surface
     assert np.allclose(f[0, -1, :], eta[0, 0] * 3.0 * g.h, rtol=1e-12)
+
+
+def test_group_mean_is_the_net_outflow_of_a_merged_group_over_its_volume():
+    """Over a group of merged cut cells the volume mean of the cell divergences is the net flux
+    through the group's outer faces over the group volume (internal faces cancel); ordinary cells
+    keep their own value, inactive cells get 0."""
+    from drumflow.continuum.grid import drum_grid, small_cell_groups
+
+    g = drum_grid(0.075, 1 / 10)
+    groups = small_cell_groups(g, 0.5)
+    rng = np.random.default_rng(7)
+    Ux, Uy = rng.normal(size=g.shape), rng.normal(size=g.shape)
+    div = op.divergence(Ux, Uy, g.ax, g.ay, g.alpha, g.h)
+    mean = op.group_mean(div, g.volume, groups)
+    flat_mean = mean.ravel()
+    for master in np.unique(groups[groups >= 0]):
+        members = np.nonzero(groups == master)[0]
+        ref = np.sum((div * g.volume).ravel()[members]) / np.sum(g.volume.ravel()[members])
+        np.testing.assert_allclose(flat_mean[members], ref, rtol=1e-12, atol=1e-12)
+    single = (groups >= 0) & (np.bincount(groups[groups >= 0], minlength=groups.size)[np.maximum(groups, 0)] == 1)
+    np.testing.assert_allclose(flat_mean[single], div.ravel()[single], rtol=1e-14, atol=0)
+    assert np.all(mean[~g.active] == 0.0)
+    assert np.any(groups[g.active.ravel()] != np.nonzero(g.active.ravel())[0])  # some cells merged

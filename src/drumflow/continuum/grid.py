@@ -289,10 +289,16 @@ def strip_grid(nx: int, ny: int, h: float, top: str = "no_slip", bottom: str = "
 
 
 def merge_small_cells(grid: Grid, threshold: float = 0.0) -> None:
-    """Cell merging for the explicit advection: every active cell with ``alpha < threshold`` is
-    linked to the open neighbour (through its widest face) with the largest ``alpha``; chains are
-    followed to a master with ``alpha >= threshold``. ``grid.group`` holds, per flat cell index, the
-    flat index of its master (itself for ordinary cells, -1 for inactive cells)."""
+    """Cell merging for the explicit advection: ``grid.group`` becomes
+    :func:`small_cell_groups` of ``threshold``."""
+    grid.group = small_cell_groups(grid, threshold)
+
+
+def small_cell_groups(grid: Grid, threshold: float) -> np.ndarray:
+    """Every active cell with ``alpha < threshold`` is linked to the open neighbour (through its
+    widest face) with the largest ``alpha``; chains are followed to a master with
+    ``alpha >= threshold``. Returns, per flat cell index, the flat index of its master (itself for
+    ordinary cells, -1 for inactive cells)."""
     ny, nx = grid.shape
     flat = grid.alpha.ravel()
     group = np.where(flat > 0, np.arange(flat.size), -1)
@@ -321,4 +327,4 @@ def merge_small_cells(grid: Grid, threshold: float = 0.0) -> None:
                 break
             m = nxt
         group[k] = m
-    grid.group = group
+    return group

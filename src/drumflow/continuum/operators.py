@@ -19,7 +19,8 @@ area is ``a h`` (aperture times cell size); a closed face (``a = 0``) carries no
 * :func:`face_to_cell` -- aperture-weighted reconstruction of a cell vector from face normals;
 * :func:`upwind_momentum_advection` and :func:`inflow_rate` (its diagonal, for the point-implicit
   form), :func:`laplacian_explicit`; face helpers :func:`face_average`, :func:`face_weighted_average`,
-  :func:`face_harmonic`, :func:`face_gradients`, :func:`divergence`.
+  :func:`face_harmonic`, :func:`face_gradients`, :func:`divergence`, :func:`group_mean` (a cell
+  field averaged over merged cut cells).
 
 The kernels are serial (``parallel=False``): at the meshes of this session the two sparse direct
 solves of a step dominate its cost; ``prange`` over rows is the next step where profiling shows the
@@ -404,6 +405,29 @@ def divergence(Ux, Uy, ax, ay, alpha, h):
             s = ax[j, (i + 1) % nx] * Ux[j, (i + 1) % nx] - ax[j, i] * Ux[j, i]
             s += ay[(j + 1) % ny, i] * Uy[(j + 1) % ny, i] - ay[j, i] * Uy[j, i]
             out[j, i] = s * h / (alpha[j, i] * h * h)
+    return out
+
+
+@njit(cache=True)
+def group_mean(q, volume, group):
+    """The volume-weighted mean of ``q`` over each merged cut-cell group (``grid.group``), written
+    to every member: for a divergence, the net flux through the group's outer faces over its
+    volume (the faces between members cancel). Ordinary cells (their own group) keep their value;
+    inactive cells get 0."""
+    ny, nx = q.shape
+    n = ny * nx
+    vq = np.zeros(n)
+    vv = np.zeros(n)
+    for k in range(n):
+        g = group[k]
+        if g >= 0:
+            vq[g] += volume.flat[k] * q.flat[k]
+            vv[g] += volume.flat[k]
+    out = np.zeros((ny, nx))
+    for k in range(n):
+        g = group[k]
+        if g >= 0 and vv[g] > 0.0:
+            out.flat[k] = vq[g] / vv[g]
     return out
 
 

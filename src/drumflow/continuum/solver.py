@@ -51,7 +51,11 @@ local equilibrium. ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq
 (:mod:`.granular_temperature`: upwind advection with the solid face fluxes, point-implicit;
 conduction implicit; dissipation ``gamma(Theta^n)/Theta^n Theta^{n+1}`` and drag exchange implicit;
 production explicit and >= 0; Theta >= 0, 0 in empty cells; no-slip walls adiabatic, the
-Johnson-Jackson wall its Robin flux).
+Johnson-Jackson wall its Robin flux). Cut cells below ``source_merge_alpha`` (0.5) take the sources
+``div u_s`` and ``D':D'`` as the volume mean over the group that links them to their widest
+neighbour (:func:`.grid.small_cell_groups`, :func:`.operators.group_mean`): the face divergence
+of a sliver is its net flux over a tiny volume, and fed to the explicit compression heating it
+raised Theta to 1e2-1e3 m^2/s^2 in single corner cells once the step grew (docs/models.md).
 
 Johnson-Jackson wall (002 eq 33, ``closures.wall.velocity_condition == "stress"``): the stress
 operator is free-slip at the wall (one-sided tangential derivatives) and the wall stress
@@ -75,7 +79,7 @@ from .granular_temperature import advance_granular_temperature
 from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
-from .grid import Grid
+from .grid import Grid, small_cell_groups
 from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, nested_dissection_order
 from .walls import WallMotion
 
@@ -99,6 +103,7 @@ class SolverOptions:
     shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
+    source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
 
 
 class ContinuumSolver:
@@ -168,6 +173,10 @@ class ContinuumSolver:
         # (almost) no weight in the momentum interpolation of face velocities
         self._slaved = grid.active & (grid.alpha < self.opt.slave_alpha)
         self._interp_weight = np.where(self._slaved, 1e-9, 1.0)
+        # cut cells below source_merge_alpha read the granular-temperature sources (div u, D':D')
+        # as the volume mean over them and their widest neighbour (a sliver's own face divergence
+        # is meaningless: 1e3-1e4 1/s over a volume fraction of 1e-2)
+        self._source_group = small_cell_groups(grid, self.opt.source_merge_alpha)
         # diagonal of the fluid viscous operator mu_f (sum_f a + A_w/delta)/V [kg/(m^3 s)]
         gg = grid
         asum = gg.ax + np.roll(gg.ax, -1, axis=1) + gg.ay + np.roll(gg.ay, -1, axis=0)
@@ -318,9 +327,14 @@ class ContinuumSolver:
         return np.where(self.grid.active, np.asarray(self.drag.coefficient(phie, slip), dtype=float), 0.0)
 
     def _solid_divergence(self) -> np.ndarray:
-        """``div u_s`` [1/s] of the solid face velocities (the flux-carrying ones)."""
+        """``div u_s`` [1/s] of the solid face velocities (the flux-carrying ones), over the merged
+        groups of the small cut cells (``source_merge_alpha``): net outflow of the group / its volume."""
         s, g = self.state, self.grid
-        return op.divergence(s.usx, s.usy, g.ax, g.ay, g.alpha, g.h)
+        return self._group_mean(op.divergence(s.usx, s.usy, g.ax, g.ay, g.alpha, g.h))
+
+    def _group_mean(self, q) -> np.ndarray:
+        """``q`` averaged (volume-weighted) over the source groups of small cut cells."""
+        return op.group_mean(q, self.grid.volume, self._source_group)
 
     def _algebraic_temperature(self, gamma) -> np.ndarray:
         """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
@@ -384,7 +398,7 @@ class ContinuumSolver:
         phx_up, phy_up = op.muscl_face_values(phi_old, s.usx, s.usy, g.ax, g.ay, False)
         Qx, Qy = g.ax * g.h * s.usx * phx_up, g.ay * g.h * s.usy * phy_up
         s.theta = advance_granular_temperature(
-            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), 0.5 * s.shear_rate * s.shear_rate, k_fs,
+            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), self._group_mean(0.5 * s.shear_rate * s.shear_rate), k_fs,
             self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
             wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
             linear_solver=self._face_solver, rate_cap=self.shear_rate_cap,
