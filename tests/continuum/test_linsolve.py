@@ -76,3 +76,23 @@ def test_nonsymmetric_solver_decouples_unknowns_without_off_diagonal_entries():
     b = rng.normal(size=n)
     x = linsolve.NonsymmetricSolver(rng.permutation(n)).solve_coo(A.row, A.col, A.data, b)
     np.testing.assert_allclose(x, spla.spsolve(A.tocsc(), b), rtol=1e-10)
+
+
+def test_coo_block_to_csc_sums_duplicates_and_keeps_only_the_coupled_block():
+    """The canonical CSC of a COO block: the same matrix as scipy's conversion (duplicates summed,
+    rows sorted), rows/columns outside ``local`` dropped, the block renumbered."""
+    rng = np.random.default_rng(3)
+    n, m = 40, 25
+    rows = rng.integers(0, n, 600)
+    cols = rng.integers(0, n, 600)
+    vals = rng.normal(size=600)
+    keep = rng.permutation(n)[:m]
+    local = -np.ones(n, dtype=np.int64)
+    local[keep] = np.arange(m)
+    indptr, indices, data = linsolve.coo_block_to_csc(rows, cols, vals, local, m)
+    inside = (local[rows] >= 0) & (local[cols] >= 0)
+    ref = sp.csc_matrix((vals[inside], (local[rows[inside]], local[cols[inside]])), shape=(m, m))
+    ref.sum_duplicates()
+    assert np.array_equal(indptr, ref.indptr) and np.array_equal(indices, ref.indices)
+    np.testing.assert_allclose(data, ref.data, rtol=1e-12, atol=1e-12)
+    assert all(np.all(np.diff(indices[indptr[k]:indptr[k + 1]]) > 0) for k in range(m))

@@ -94,11 +94,11 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
     original = ContinuumSolver.step
     calls = {"n": 0}
 
-    def interrupting(self, dt=None):
+    def interrupting(self, dt=None, **kw):
         calls["n"] += 1
         if calls["n"] == 150:
             raise KeyboardInterrupt
-        return original(self, dt)
+        return original(self, dt, **kw)
 
     monkeypatch.setattr(ContinuumSolver, "step", interrupting)
     with pytest.raises(KeyboardInterrupt):
@@ -130,8 +130,8 @@ def test_guard_stops_on_nan_and_keeps_the_last_good_checkpoint(tmp_path, monkeyp
     case = _case(tmp_path, "nan")
     original = ContinuumSolver.step
 
-    def poisoned(self, dt=None):
-        used = original(self, dt)
+    def poisoned(self, dt=None, **kw):
+        used = original(self, dt, **kw)
         if self.state.steps == 20:
             self.state.us[5, 5] = np.nan
         return used

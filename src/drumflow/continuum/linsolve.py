@@ -32,6 +32,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
+from numba import njit
 
 try:  # optional at import time; a dependency of the package (pyproject)
     import qdldl as _qdldl
@@ -173,8 +174,61 @@ class NonsymmetricSolver:
         if order.size:
             local = np.full(n, -1, dtype=np.int64)
             local[order] = np.arange(order.size)
-            keep = coupled[rows]   # an entry of a coupled row has a coupled column too
-            A = sp.csc_matrix((vals[keep], (local[rows[keep]], local[cols[keep]])), shape=(order.size, order.size))
+            # an entry of a coupled row has a coupled column too
+            indptr, indices, data = coo_block_to_csc(rows, cols, vals, local, order.size)
+            A = sp.csc_matrix((data, indices, indptr), shape=(order.size, order.size))
+            A.has_canonical_format = True  # sorted, duplicates summed (coo_block_to_csc)
             lu = spla.splu(A, permc_spec="NATURAL", diag_pivot_thresh=self.diag_pivot_thresh)
             x[order] = lu.solve(b[order])
         return x
+
+
+@njit(cache=True)
+def coo_block_to_csc(rows, cols, vals, local, m):
+    """The canonical CSC arrays ``(indptr, indices, data)`` (int32 indices, rows sorted within each
+    column, duplicates summed) of the ``m x m`` block of the COO triplets whose row and column have
+    ``local >= 0``, renumbered by ``local``. One counting pass, one scatter, an insertion sort per
+    column (a column holds a few tens of entries)."""
+    count = np.zeros(m + 1, dtype=np.int64)
+    for k in range(rows.size):
+        r = local[rows[k]]
+        c = local[cols[k]]
+        if r >= 0 and c >= 0:
+            count[c + 1] += 1
+    for c in range(m):
+        count[c + 1] += count[c]
+    pos = count[:m].copy()
+    ri = np.empty(count[m], dtype=np.int32)
+    rv = np.empty(count[m])
+    for k in range(rows.size):
+        r = local[rows[k]]
+        c = local[cols[k]]
+        if r >= 0 and c >= 0:
+            ri[pos[c]] = r
+            rv[pos[c]] = vals[k]
+            pos[c] += 1
+    indptr = np.zeros(m + 1, dtype=np.int32)
+    out = 0
+    for c in range(m):
+        lo, hi = count[c], count[c + 1]
+        for a in range(lo + 1, hi):  # insertion sort of the column by row
+            key_r, key_v = ri[a], rv[a]
+            b = a - 1
+            while b >= lo and ri[b] > key_r:
+                ri[b + 1] = ri[b]
+                rv[b + 1] = rv[b]
+                b -= 1
+            ri[b + 1] = key_r
+            rv[b + 1] = key_v
+        a = lo
+        while a < hi:  # sum duplicates, compacting in place (out <= a)
+            r, v = ri[a], rv[a]
+            a += 1
+            while a < hi and ri[a] == r:
+                v += rv[a]
+                a += 1
+            ri[out] = r
+            rv[out] = v
+            out += 1
+        indptr[c + 1] = out
+    return indptr, ri[:out].copy(), rv[:out].copy()

@@ -451,7 +451,7 @@ def run_continuum(case, log, settings: ContinuumSettings | None = None) -> Model
                     dt = left
                 prev = solver.state.copy()
                 in_step = True
-                used = solver.step(dt) if math.isfinite(dt) and dt >= GUARD_DT_MIN else dt
+                used = solver.step(dt, refreshed=True) if math.isfinite(dt) and dt >= GUARD_DT_MIN else dt
                 in_step = False
                 reason = guard(setup, used, mass0)
                 if reason is not None:

@@ -448,14 +448,17 @@ class ContinuumSolver:
             dt = min(dt, c_ac * g.h / (umax + cmax))
         return dt
 
-    def step(self, dt: float | None = None) -> float:
-        """Advance one time step (adaptive unless ``dt`` is given); returns the step used."""
+    def step(self, dt: float | None = None, *, refreshed: bool = False) -> float:
+        """Advance one time step (adaptive unless ``dt`` is given); returns the step used.
+        ``refreshed=True``: the caller has just called :meth:`refresh` on this state (the runner,
+        which needs it for :meth:`time_step`), so the closures are not evaluated a second time."""
         s, g, o = self.state, self.grid, self.opt
         act = g.active
         h = g.h
         V = np.where(act, g.volume, 1.0)
         rho_s, rho_f = self.rho_s, self.rho_f
-        self.refresh()  # closures at the old state (cheap next to the solves)
+        if not refreshed:
+            self.refresh()  # closures at the old state
         if dt is None:
             dt = self.time_step()
         phi = s.phi
@@ -693,7 +696,7 @@ class ContinuumSolver:
             if left <= 1e-12 * max(t_end, 1.0):
                 break
             self.refresh()
-            self.step(min(self.time_step(), left))
+            self.step(min(self.time_step(), left), refreshed=True)
             if callback is not None:
                 callback(self)
         self.refresh()
