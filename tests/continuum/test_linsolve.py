@@ -96,3 +96,29 @@ def test_coo_block_to_csc_sums_duplicates_and_keeps_only_the_coupled_block():
     assert np.array_equal(indptr, ref.indptr) and np.array_equal(indices, ref.indices)
     np.testing.assert_allclose(data, ref.data, rtol=1e-12, atol=1e-12)
     assert all(np.all(np.diff(indices[indptr[k]:indptr[k + 1]]) > 0) for k in range(m))
+
+
+def test_tiled_subset_solver_matches_spsolve_when_only_a_bed_couples():
+    """A V + dt L system whose face coefficients vanish outside a 'bed' (the lower part of the
+    drum), for beds of changing extent: the tiled subset solve equals SuperLU on the whole matrix
+    to round-off, rebuilding its factorisation only when the set of tiles changes."""
+    g, index = _grid_and_index()
+    n = int(g.active.sum())
+    ones = np.ones(g.shape)
+    r, c, _ = op.poisson_matrix(index, g.ax, g.ay, ones, ones)
+    jj, ii = np.nonzero(g.active)
+    solver = linsolve.TiledSubsetSolver(r, c, n, (jj // 4) * ((g.nx + 3) // 4) + ii // 4)
+    rng = np.random.default_rng(5)
+    V = g.volume[g.active]
+    for top in (3, 7, 7, 12):
+        bed = np.zeros(g.shape)
+        bed[:top] = 1.0
+        bx = bed * np.roll(bed, 1, axis=1) * 10.0 ** rng.uniform(-3, 1, g.shape)
+        by = bed * np.roll(bed, 1, axis=0) * 10.0 ** rng.uniform(-3, 1, g.shape)
+        _, _, v = op.poisson_matrix(index, g.ax, g.ay, bx, by)
+        b = rng.normal(size=n)
+        x = solver.solve(solver.values(v * 1e-3, V), b)
+        A = sp.coo_matrix((v * 1e-3, (r, c)), shape=(n, n)).tocsc() + sp.diags(V)
+        ref = spla.spsolve(A.tocsc(), b)
+        np.testing.assert_allclose(x, ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())
+    assert solver.rebuilds == 3  # top = 7 twice: the same tiles, one factorisation pattern

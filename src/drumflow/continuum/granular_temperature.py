@@ -89,8 +89,9 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     :class:`.closures.kinetic_theory.KineticTheoryStress`; ``wall`` the wall closure (the
     Johnson-Jackson wall adds its Robin flux with the signed tangential slip ``wall_slip`` [m/s] of
     the wall cells; any other: zero flux); ``index`` the unknown of every active cell (-1 elsewhere);
-    ``linear_solver`` a :class:`.linsolve.SymmetricPatternSolver` of the grid's face pattern for the
-    (SPD) conduction system, else SuperLU on the assembled matrix; ``rate_cap`` [1/s] bounds
+    ``linear_solver`` a :class:`.linsolve.SymmetricPatternSolver` or
+    :class:`.linsolve.TiledSubsetSolver` of the grid's face pattern for the (SPD) conduction system,
+    else SuperLU on the assembled matrix; ``rate_cap`` [1/s] bounds
     ``|div u|`` (and ``sqrt(2 D':D')``) in the production, compression work and dissipation -- the
     solver passes its shear-rate cap, the bound its closures see for ``gamma_dot``: the face-velocity
     divergence of a sliver cut cell (volume fraction ~1e-2) reaches 1e3-1e4 1/s, and the bulk

@@ -17,6 +17,8 @@ iterations, while the fill-in of a 2D grid in a nested-dissection order is small
   and the LDL^T
   factorisation is QDLDL's (Stellato, Banjac, Goulart, Bemporad & Boyd 2020, OSQP; AMD ordering),
   refactorised with ``update``. If QDLDL is missing or a pivot vanishes, SuperLU (scipy) solves.
+* :class:`TiledSubsetSolver` (SPD systems that couple only the bed's cells): the same, on the
+  tiles of the grid that hold a coupled cell, the rest of the unknowns solved as decoupled.
 * :func:`nested_dissection_order` + :class:`NonsymmetricSolver`: SuperLU on the matrix permuted
   once into a geometric nested-dissection order of the cells (recursive bisection of the grid
   along its longer side, the separator numbered last), each cell's ``u'`` and ``v'`` unknowns
@@ -127,6 +129,60 @@ class SymmetricPatternSolver:
                 self._factor = None
         self.fallbacks += 1
         return spla.splu(self.to_csc(data), permc_spec="MMD_AT_PLUS_A").solve(np.asarray(b, dtype=float))
+
+
+class TiledSubsetSolver:
+    """SPD systems on a fixed pattern whose off-diagonal entries vanish outside a slowly moving set
+    of unknowns (the bed: the implicit solid-pressure diffusion and the granular-temperature
+    conduction couple only cells holding solids). The unknowns are grouped into tiles (``tile``:
+    the tile of each unknown, e.g. 8 x 8 grid cells); a solve factorises only the tiles that hold an
+    unknown with a nonzero off-diagonal entry, with a :class:`SymmetricPatternSolver` kept for that
+    tile set (numerical refactorisation while the set stays; a new symbolic analysis when it
+    changes), and every other unknown, decoupled, is ``b_i / a_ii``. The tile set is a function of
+    the matrix alone, so a resumed run factorises as the uninterrupted one.
+
+    Same calling convention as :class:`SymmetricPatternSolver`:
+    ``solve(values(vals, diagonal), b)`` with ``vals`` the triplet values of ``rows, cols``."""
+
+    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int, tile: np.ndarray):
+        self.n = int(n)
+        self.rows = np.asarray(rows, np.int64)
+        self.cols = np.asarray(cols, np.int64)
+        self.tile = np.asarray(tile, np.int64)
+        self._n_tiles = int(self.tile.max(initial=-1)) + 1
+        self._off = np.nonzero(self.rows != self.cols)[0]   # off-diagonal triplets
+        self._off_tile = self.tile[self.rows[self._off]]
+        self._on = np.nonzero(self.rows == self.cols)[0]
+        self._key = None
+        self._sub = None
+        self.rebuilds = 0
+
+    def values(self, vals: np.ndarray, diagonal: np.ndarray | float = 0.0):
+        """The matrix of the triplet values ``vals`` plus ``diagonal`` (held as given)."""
+        return (np.asarray(vals, dtype=float), np.broadcast_to(np.asarray(diagonal, dtype=float), (self.n,)))
+
+    def solve(self, data, b: np.ndarray) -> np.ndarray:
+        vals, diag = data
+        b = np.asarray(b, dtype=float)
+        present = np.zeros(self._n_tiles, dtype=bool)
+        present[self._off_tile[vals[self._off] != 0.0]] = True
+        dsum = diag + np.bincount(self.rows[self._on], weights=vals[self._on], minlength=self.n)
+        x = b / dsum
+        if not present.any():
+            return x
+        key = present.tobytes()
+        if key != self._key:
+            inside = present[self.tile]
+            local = np.full(self.n, -1, dtype=np.int64)
+            members = np.nonzero(inside)[0]
+            local[members] = np.arange(members.size)
+            sel = inside[self.rows] & inside[self.cols]
+            self._sub = (members, sel, SymmetricPatternSolver(local[self.rows[sel]], local[self.cols[sel]], members.size))
+            self._key = key
+            self.rebuilds += 1
+        members, sel, sub = self._sub
+        x[members] = sub.solve(sub.values(vals[sel], diag[members]), b[members])
+        return x
 
 
 class _CSC:

@@ -80,7 +80,7 @@ from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
 from .grid import Grid, small_cell_groups
-from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, nested_dissection_order
+from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver, nested_dissection_order
 from .walls import WallMotion
 
 
@@ -155,6 +155,10 @@ class ContinuumSolver:
         fr, fc, _ = op.poisson_matrix(self.index, grid.ax, grid.ay, ones, ones)
         self._face_solver = SymmetricPatternSolver(fr, fc, self.n)
         jj, ii = np.nonzero(act)
+        # the systems that couple only cells holding solids (implicit solid pressure, Theta
+        # conduction) factorise the 8 x 8 tiles of the grid that hold a coupled cell
+        tiles_x = (grid.nx + 7) // 8
+        self._bed_solver = TiledSubsetSolver(fr, fc, self.n, (jj // 8) * tiles_x + ii // 8)
         cells = nested_dissection_order(ii, jj)
         self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
@@ -185,6 +189,7 @@ class ContinuumSolver:
         self.set_hydrostatic_fluid_pressure()
         self.last_dt = 0.0
         self.last_limiter = 1.0
+        self._stiffness_cache = None
 
     # ------------------------------------------------------------------------------------------
     # set-up helpers
@@ -287,6 +292,7 @@ class ContinuumSolver:
     def refresh(self) -> None:
         """Recompute p_s, eta and the shear rate from the current state (diagnostics); with the
         algebraic granular temperature also Theta (:meth:`_algebraic_temperature`)."""
+        self._stiffness_cache = None
         gamma = self._shear_rate(self.state.us, self.state.vs)
         if self._kt is not None and self._kt.temperature == "algebraic":
             self.state.theta = self._algebraic_temperature(gamma)
@@ -339,9 +345,12 @@ class ContinuumSolver:
     def _algebraic_temperature(self, gamma) -> np.ndarray:
         """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
         production = dissipation + drag exchange) at the shear rate ``gamma``, the solid face
-        divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``)."""
+        divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``). Small
+        cut cells read the sources (``gamma^2``, ``div u``) of their merged group, as in the
+        transport mode."""
         s, g = self.state, self.grid
-        st = SolidState(phi=s.phi, shear_rate=gamma, div_u=self._solid_divergence())
+        gamma_src = np.sqrt(self._group_mean(gamma * gamma))
+        st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=self._solid_divergence())
         with np.errstate(invalid="ignore", over="ignore"):
             th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
         ok = g.active & (s.phi >= self.opt.phi_cfl) & np.isfinite(th)
@@ -401,15 +410,24 @@ class ContinuumSolver:
             s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), self._group_mean(0.5 * s.shear_rate * s.shear_rate), k_fs,
             self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
             wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
-            linear_solver=self._face_solver, rate_cap=self.shear_rate_cap,
+            linear_solver=self._bed_solver, rate_cap=self.shear_rate_cap,
         )
 
     def pressure_stiffness(self, phi, gamma) -> np.ndarray:
-        """``dp_s/dphi >= 0`` [Pa] by a one-sided difference (step 1e-7, kept below phi_max)."""
+        """``dp_s/dphi >= 0`` [Pa] by a one-sided difference (step 1e-7, kept below phi_max).
+        The last result is kept for the same ``phi``, ``gamma`` and Theta arrays (the step's
+        :meth:`time_step` and its implicit pressure correction ask for the same state; the solver
+        replaces these arrays, never writes into them)."""
+        key = (phi, gamma, self.state.theta)
+        last = self._stiffness_cache
+        if last is not None and all(x is y for x, y in zip(key, last[0])):
+            return last[1]
         eps = 1e-7
         p0 = self.pressure_of(phi, gamma)
         p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), gamma)
-        return np.maximum(p1 - p0, 0.0) / eps
+        stiff = np.maximum(p1 - p0, 0.0) / eps
+        self._stiffness_cache = (key, stiff)
+        return stiff
 
     def wave_speed(self, phi, gamma) -> np.ndarray:
         """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s]."""
@@ -431,12 +449,14 @@ class ContinuumSolver:
         cmax = float(c[solid].max(initial=0.0))
         # a rate-dependent solid pressure (eq11_shear: p ~ gamma_dot^2) acts as an explicit bulk
         # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta)
-        gam = s.shear_rate
-        dp_rate = s.p_s - self.pressure_of(s.phi, np.zeros_like(gam))
-        with np.errstate(divide="ignore", invalid="ignore"):
-            zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
-            ratio = np.where(zeta > 0, self.rho_s * np.maximum(s.phi, o.phi_cfl) * g.h * g.h / (4.0 * zeta), np.inf)
-        dt = min(o.dt_max, float(ratio.min(initial=np.inf))) if o.rate_pressure_dt_limit else o.dt_max
+        dt = o.dt_max
+        if o.rate_pressure_dt_limit:
+            gam = s.shear_rate
+            dp_rate = s.p_s - self.pressure_of(s.phi, np.zeros_like(gam))
+            with np.errstate(divide="ignore", invalid="ignore"):
+                zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
+                ratio = np.where(zeta > 0, self.rho_s * np.maximum(s.phi, o.phi_cfl) * g.h * g.h / (4.0 * zeta), np.inf)
+            dt = min(dt, float(ratio.min(initial=np.inf)))
         if umax > 0:
             dt = min(dt, o.courant * g.h / umax)
         if cmax > 0:
@@ -665,9 +685,9 @@ class ContinuumSolver:
             return phi_adv
         V = np.where(act, g.volume, 1.0)
         _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-        A = self._face_solver.values(v * dt, V[act])
+        A = self._bed_solver.values(v * dt, V[act])
         incr = np.zeros(g.shape)
-        incr[act] = self._face_solver.solve(A, (V * (phi_adv - phi))[act])
+        incr[act] = self._bed_solver.solve(A, (V * (phi_adv - phi))[act])
         # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
         gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
         dUx = -cpx * sx * gx
