@@ -243,41 +243,48 @@ class NonsymmetricSolver:
 def coo_block_to_csc(rows, cols, vals, local, m):
     """The canonical CSC arrays ``(indptr, indices, data)`` (int32 indices, rows sorted within each
     column, duplicates summed) of the ``m x m`` block of the COO triplets whose row and column have
-    ``local >= 0``, renumbered by ``local``. One counting pass, one scatter, an insertion sort per
-    column (a column holds a few tens of entries)."""
-    count = np.zeros(m + 1, dtype=np.int64)
+    ``local >= 0``, renumbered by ``local``. Two counting passes and no sort: the triplets are
+    bucketed by row, then the buckets are read in row order into their columns (so each column's
+    rows arrive sorted, duplicates adjacent), then duplicates are summed."""
+    # pass 1: bucket by row
+    rcount = np.zeros(m + 1, dtype=np.int64)
+    ccount = np.zeros(m + 1, dtype=np.int64)
     for k in range(rows.size):
         r = local[rows[k]]
         c = local[cols[k]]
         if r >= 0 and c >= 0:
-            count[c + 1] += 1
-    for c in range(m):
-        count[c + 1] += count[c]
-    pos = count[:m].copy()
-    ri = np.empty(count[m], dtype=np.int32)
-    rv = np.empty(count[m])
+            rcount[r + 1] += 1
+            ccount[c + 1] += 1
+    for q in range(m):
+        rcount[q + 1] += rcount[q]
+        ccount[q + 1] += ccount[q]
+    nnz = rcount[m]
+    rpos = rcount[:m].copy()
+    bc = np.empty(nnz, dtype=np.int64)
+    bv = np.empty(nnz)
     for k in range(rows.size):
         r = local[rows[k]]
         c = local[cols[k]]
         if r >= 0 and c >= 0:
-            ri[pos[c]] = r
-            rv[pos[c]] = vals[k]
-            pos[c] += 1
+            bc[rpos[r]] = c
+            bv[rpos[r]] = vals[k]
+            rpos[r] += 1
+    # pass 2: rows in increasing order into their columns
+    cpos = ccount[:m].copy()
+    ri = np.empty(nnz, dtype=np.int32)
+    rv = np.empty(nnz)
+    for r in range(m):
+        for a in range(rcount[r], rcount[r + 1]):
+            c = bc[a]
+            ri[cpos[c]] = r
+            rv[cpos[c]] = bv[a]
+            cpos[c] += 1
+    # sum adjacent duplicates, compacting in place
     indptr = np.zeros(m + 1, dtype=np.int32)
     out = 0
     for c in range(m):
-        lo, hi = count[c], count[c + 1]
-        for a in range(lo + 1, hi):  # insertion sort of the column by row
-            key_r, key_v = ri[a], rv[a]
-            b = a - 1
-            while b >= lo and ri[b] > key_r:
-                ri[b + 1] = ri[b]
-                rv[b + 1] = rv[b]
-                b -= 1
-            ri[b + 1] = key_r
-            rv[b + 1] = key_v
-        a = lo
-        while a < hi:  # sum duplicates, compacting in place (out <= a)
+        a, hi = ccount[c], ccount[c + 1]
+        while a < hi:
             r, v = ri[a], rv[a]
             a += 1
             while a < hi and ri[a] == r:
