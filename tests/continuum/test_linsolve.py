@@ -101,16 +101,16 @@ def test_coo_block_to_csc_sums_duplicates_and_keeps_only_the_coupled_block():
 def test_tiled_subset_solver_matches_spsolve_when_only_a_bed_couples():
     """A V + dt L system whose face coefficients vanish outside a 'bed' (the lower part of the
     drum), for beds of changing extent: the tiled subset solve equals SuperLU on the whole matrix
-    to round-off, rebuilding its factorisation only when the set of tiles changes."""
+    to round-off, analysing each set of tiles once."""
     g, index = _grid_and_index()
     n = int(g.active.sum())
     ones = np.ones(g.shape)
     r, c, _ = op.poisson_matrix(index, g.ax, g.ay, ones, ones)
     jj, ii = np.nonzero(g.active)
-    solver = linsolve.TiledSubsetSolver(r, c, n, (jj // 4) * ((g.nx + 3) // 4) + ii // 4)
+    solver = linsolve.TiledSubsetSolver(r, c, n, jj // 4, ii // 4)
     rng = np.random.default_rng(5)
     V = g.volume[g.active]
-    for top in (3, 7, 7, 12):
+    for top in (3, 7, 3, 12):
         bed = np.zeros(g.shape)
         bed[:top] = 1.0
         bx = bed * np.roll(bed, 1, axis=1) * 10.0 ** rng.uniform(-3, 1, g.shape)
@@ -121,4 +121,4 @@ def test_tiled_subset_solver_matches_spsolve_when_only_a_bed_couples():
         A = sp.coo_matrix((v * 1e-3, (r, c)), shape=(n, n)).tocsc() + sp.diags(V)
         ref = spla.spsolve(A.tocsc(), b)
         np.testing.assert_allclose(x, ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())
-    assert solver.rebuilds == 3  # top = 7 twice: the same tiles, one factorisation pattern
+    assert solver.rebuilds == 3  # top = 3 twice: the same tiles, the kept factorisation pattern

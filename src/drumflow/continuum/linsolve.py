@@ -134,27 +134,32 @@ class SymmetricPatternSolver:
 class TiledSubsetSolver:
     """SPD systems on a fixed pattern whose off-diagonal entries vanish outside a slowly moving set
     of unknowns (the bed: the implicit solid-pressure diffusion and the granular-temperature
-    conduction couple only cells holding solids). The unknowns are grouped into tiles (``tile``:
-    the tile of each unknown, e.g. 8 x 8 grid cells); a solve factorises only the tiles that hold an
-    unknown with a nonzero off-diagonal entry, with a :class:`SymmetricPatternSolver` kept for that
-    tile set (numerical refactorisation while the set stays; a new symbolic analysis when it
-    changes), and every other unknown, decoupled, is ``b_i / a_ii``. The tile set is a function of
-    the matrix alone, so a resumed run factorises as the uninterrupted one.
+    conduction couple only cells holding solids). The unknowns are grouped into tiles
+    (``tile_row``, ``tile_col``: the tile of each unknown, e.g. 8 x 8 grid cells); a solve
+    factorises only the tiles that hold an unknown with a nonzero off-diagonal entry, with a
+    :class:`SymmetricPatternSolver` for that tile set (numerical refactorisation only; a symbolic
+    analysis for a new set; the ``cache_size`` most recently used sets are kept, so a set that
+    flickers between a few states costs one analysis each). Every other unknown is decoupled,
+    ``b_i / a_ii``. The tile set is a function of the matrix alone and a kept solver gives what a
+    new one would, so a resumed run factorises as the uninterrupted one.
 
     Same calling convention as :class:`SymmetricPatternSolver`:
     ``solve(values(vals, diagonal), b)`` with ``vals`` the triplet values of ``rows, cols``."""
 
-    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int, tile: np.ndarray):
+    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int, tile_row: np.ndarray, tile_col: np.ndarray,
+                 cache_size: int = 8):
         self.n = int(n)
+        self.cache_size = int(cache_size)
         self.rows = np.asarray(rows, np.int64)
         self.cols = np.asarray(cols, np.int64)
-        self.tile = np.asarray(tile, np.int64)
-        self._n_tiles = int(self.tile.max(initial=-1)) + 1
+        self.tile_row = np.asarray(tile_row, np.int64)
+        self.tile_col = np.asarray(tile_col, np.int64)
+        self._shape = (int(self.tile_row.max(initial=-1)) + 1, int(self.tile_col.max(initial=-1)) + 1)
         self._off = np.nonzero(self.rows != self.cols)[0]   # off-diagonal triplets
-        self._off_tile = self.tile[self.rows[self._off]]
+        self._off_row = self.tile_row[self.rows[self._off]]
+        self._off_col = self.tile_col[self.rows[self._off]]
         self._on = np.nonzero(self.rows == self.cols)[0]
-        self._key = None
-        self._sub = None
+        self._cache: dict = {}   # tile set -> (members, triplets, solver), most recently used last
         self.rebuilds = 0
 
     def values(self, vals: np.ndarray, diagonal: np.ndarray | float = 0.0):
@@ -164,23 +169,27 @@ class TiledSubsetSolver:
     def solve(self, data, b: np.ndarray) -> np.ndarray:
         vals, diag = data
         b = np.asarray(b, dtype=float)
-        present = np.zeros(self._n_tiles, dtype=bool)
-        present[self._off_tile[vals[self._off] != 0.0]] = True
+        nz = vals[self._off] != 0.0
         dsum = diag + np.bincount(self.rows[self._on], weights=vals[self._on], minlength=self.n)
         x = b / dsum
-        if not present.any():
+        if not nz.any():
             return x
-        key = present.tobytes()
-        if key != self._key:
-            inside = present[self.tile]
+        tiles = np.zeros(self._shape, dtype=bool)
+        tiles[self._off_row[nz], self._off_col[nz]] = True
+        key = tiles.tobytes()
+        entry = self._cache.pop(key, None)
+        if entry is None:
+            inside = tiles[self.tile_row, self.tile_col]
             local = np.full(self.n, -1, dtype=np.int64)
             members = np.nonzero(inside)[0]
             local[members] = np.arange(members.size)
             sel = inside[self.rows] & inside[self.cols]
-            self._sub = (members, sel, SymmetricPatternSolver(local[self.rows[sel]], local[self.cols[sel]], members.size))
-            self._key = key
+            entry = (members, sel, SymmetricPatternSolver(local[self.rows[sel]], local[self.cols[sel]], members.size))
             self.rebuilds += 1
-        members, sel, sub = self._sub
+            if len(self._cache) >= self.cache_size:
+                self._cache.pop(next(iter(self._cache)))   # the least recently used
+        self._cache[key] = entry
+        members, sel, sub = entry
         x[members] = sub.solve(sub.values(vals[sel], diag[members]), b[members])
         return x
 

@@ -156,9 +156,9 @@ class ContinuumSolver:
         self._face_solver = SymmetricPatternSolver(fr, fc, self.n)
         jj, ii = np.nonzero(act)
         # the systems that couple only cells holding solids (implicit solid pressure, Theta
-        # conduction) factorise the 8 x 8 tiles of the grid that hold a coupled cell
-        tiles_x = (grid.nx + 7) // 8
-        self._bed_solver = TiledSubsetSolver(fr, fc, self.n, (jj // 8) * tiles_x + ii // 8)
+        # conduction) factorise the 8 x 8 tiles of the grid up to the highest coupled one
+        self._bed_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        self._theta_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
         cells = nested_dissection_order(ii, jj)
         self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
@@ -406,11 +406,12 @@ class ContinuumSolver:
         s, g = self.state, self.grid
         phx_up, phy_up = op.muscl_face_values(phi_old, s.usx, s.usy, g.ax, g.ay, False)
         Qx, Qy = g.ax * g.h * s.usx * phx_up, g.ay * g.h * s.usy * phy_up
+        strain_sq = self._group_mean(0.5 * s.shear_rate * s.shear_rate)  # D':D' of the merged cut cells
         s.theta = advance_granular_temperature(
-            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), self._group_mean(0.5 * s.shear_rate * s.shear_rate), k_fs,
+            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), strain_sq, k_fs,
             self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
             wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
-            linear_solver=self._bed_solver, rate_cap=self.shear_rate_cap,
+            linear_solver=self._theta_solver, rate_cap=self.shear_rate_cap,
         )
 
     def pressure_stiffness(self, phi, gamma) -> np.ndarray:
