@@ -142,6 +142,20 @@ def _scale_faces(Fx, Fy, lx, ly, group, rup, rlo, min_factor):
 
 
 @njit(cache=True)
+def _group_sums(q, volume, group):
+    """Per merged group (indexed by its master's flat index): ``(sum V, sum V q)`` of its cells."""
+    n = q.size
+    vol_g = np.zeros(n)
+    vq_g = np.zeros(n)
+    for k in range(n):
+        g = group[k]
+        if g >= 0:
+            vol_g[g] += volume.flat[k]
+            vq_g[g] += volume.flat[k] * q.flat[k]
+    return vol_g, vq_g
+
+
+@njit(cache=True)
 def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
     """``phi_new = phi - dt/V sum_f F_f n_f`` on merged cells (each group of cut cells shares one
     value, updated with the group volume), with face fluxes scaled down where needed so that
@@ -154,13 +168,7 @@ def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
     ``(phi_new, min_factor)``."""
     ny, nx = phi.shape
     n = ny * nx
-    vol_g = np.zeros(n)
-    mass_g = np.zeros(n)
-    for k in range(n):
-        g = group[k]
-        if g >= 0:
-            vol_g[g] += volume.flat[k]
-            mass_g[g] += volume.flat[k] * phi.flat[k]
+    vol_g, mass_g = _group_sums(phi, volume, group)
     lx = np.ones((ny, nx))
     ly = np.ones((ny, nx))
     inflow = np.zeros(n)
@@ -416,13 +424,7 @@ def group_mean(q, volume, group):
     inactive cells get 0."""
     ny, nx = q.shape
     n = ny * nx
-    vq = np.zeros(n)
-    vv = np.zeros(n)
-    for k in range(n):
-        g = group[k]
-        if g >= 0:
-            vq[g] += volume.flat[k] * q.flat[k]
-            vv[g] += volume.flat[k]
+    vv, vq = _group_sums(q, volume, group)
     out = np.zeros((ny, nx))
     for k in range(n):
         g = group[k]
