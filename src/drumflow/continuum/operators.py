@@ -230,22 +230,8 @@ def advect(phi, Ux, Uy, ax, ay, h, dt, volume, group, phi_max, limited=True):
     p1, f1 = bounded_update(phi, Fx, Fy, dt, volume, group, phi_max)
     Fx, Fy = face_fluxes(p1, Ux, Uy, ax, ay, h, limited)
     p2, f2 = bounded_update(p1, Fx, Fy, dt, volume, group, phi_max)
-    out = 0.5 * (phi + p2)
     # merged groups: phi (if it came in unmerged) and p2 share group values
-    ny, nx = phi.shape
-    n = ny * nx
-    vol_g = np.zeros(n)
-    m_g = np.zeros(n)
-    for k in range(n):
-        g = group[k]
-        if g >= 0:
-            vol_g[g] += volume.flat[k]
-            m_g[g] += volume.flat[k] * out.flat[k]
-    for k in range(n):
-        g = group[k]
-        if g >= 0:
-            out.flat[k] = m_g[g] / vol_g[g]
-    return out, min(f1, f2)
+    return group_mean(0.5 * (phi + p2), volume, group), min(f1, f2)
 
 
 # ------------------------------------------------------------------------------------------------

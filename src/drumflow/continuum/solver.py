@@ -156,8 +156,8 @@ class ContinuumSolver:
         self._face_solver = SymmetricPatternSolver(fr, fc, self.n)
         jj, ii = np.nonzero(act)
         # the systems that couple only cells holding solids (implicit solid pressure, Theta
-        # conduction) factorise the 8 x 8 tiles of the grid up to the highest coupled one
-        self._bed_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        # conduction) factorise only the 8 x 8 tiles of the grid that hold a coupled cell
+        self._solid_pressure_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
         self._theta_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
         cells = nested_dissection_order(ii, jj)
         self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
@@ -686,9 +686,9 @@ class ContinuumSolver:
             return phi_adv
         V = np.where(act, g.volume, 1.0)
         _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-        A = self._bed_solver.values(v * dt, V[act])
+        A = self._solid_pressure_solver.values(v * dt, V[act])
         incr = np.zeros(g.shape)
-        incr[act] = self._bed_solver.solve(A, (V * (phi_adv - phi))[act])
+        incr[act] = self._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
         # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
         gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
         dUx = -cpx * sx * gx
