@@ -105,6 +105,18 @@ def test_algebraic_temperature_closed_form_simple_shear():
     assert kt.algebraic_temperature(0.3, 50.0, 0.0, 0.0, RHO, D, E, PMAX, GAP) == pytest.approx(expected, rel=1e-12)
 
 
+def test_mean_free_path_hand_values():
+    """lambda = d / (6 sqrt(2) phi g0). Answer at phi = 0.3 (g0 = 4.847322, module constant G0),
+    d = 1 mm: 1e-3 / (8.485281 * 0.3 * 4.847322) = 8.1042e-5 m; at phi = 0.01 (g0 = 1/(1 - (1/60)^(1/3))
+    = 1.34307) 1e-3 / (8.485281 * 0.01 * 1.34307) = 8.7748e-3 m; inf for phi = 0."""
+    assert kt.mean_free_path(PHI, D, PMAX, GAP) == pytest.approx(D / (6 * math.sqrt(2) * PHI * G0), rel=1e-12)
+    assert kt.mean_free_path(PHI, D, PMAX, GAP) == pytest.approx(8.1042e-5, rel=1e-4)
+    g0_dilute = 1.0 / (1.0 - (0.01 / PMAX) ** (1.0 / 3.0))
+    assert kt.mean_free_path(0.01, D, PMAX, GAP) == pytest.approx(D / (6 * math.sqrt(2) * 0.01 * g0_dilute), rel=1e-12)
+    assert kt.mean_free_path(0.01, D, PMAX, GAP) == pytest.approx(8.7748e-3, rel=1e-4)
+    assert kt.mean_free_path(0.0, D, PMAX, GAP) == math.inf
+
+
 def test_algebraic_temperature_edge_cases_and_trends():
     args = (RHO, D)
     assert kt.algebraic_temperature(0.3, 0.0, 0.0, 0.0, *args, E, PMAX, GAP) == 0.0  # no shear

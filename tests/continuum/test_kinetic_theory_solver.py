@@ -95,7 +95,8 @@ def test_uniform_shear_relaxes_to_the_algebraic_temperature(k_fs):
 
 def test_algebraic_mode_sets_theta_from_the_closure():
     """granular_temperature = "algebraic": after refresh Theta is the closure's algebraic_temperature
-    at the state's shear rate (0 for a bed at rest)."""
+    at the state's shear rate (0 for a bed at rest), times the free-path factor h^2/(h^2 + lambda^2)
+    (lambda = 3.6e-5 m at phi = 0.5 against h = 2 mm: 1 - 3.3e-4)."""
     st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
     g = strip_grid(1, 6, 0.002)
     S = _solver(g, st, gravity=(0.0, 0.0))
@@ -107,8 +108,115 @@ def test_algebraic_mode_sets_theta_from_the_closure():
     gam = S.state.shear_rate[inner, 0]
     eq = kt.algebraic_temperature(0.5, 0.5 * gam * gam, 0.0, 0.0, clo.rho_s, clo.d, clo.restitution,
                                   clo.phi_max, clo.gap_min)
-    np.testing.assert_allclose(S.state.theta[inner, 0], eq, rtol=1e-10)
+    lam = kt.mean_free_path(0.5, clo.d, clo.phi_max, clo.gap_min)
+    factor = g.h**2 / (g.h**2 + lam**2)
+    assert 1 - 4e-4 < factor < 1 - 3e-4
+    np.testing.assert_allclose(S.state.theta[inner, 0], eq * factor, rtol=1e-10)
     assert np.all(S.state.theta[inner, 0] > 0)
+
+
+def test_algebraic_theta_is_capped_at_the_free_path_in_dilute_cells():
+    """A dilute sheared gas, phi = 1e-3, u = 10 y (gamma_dot = 10 1/s), h = 2 mm. The local balance
+    gives Theta = H1 gamma_dot^2 / G1 ~ (gamma_dot d / phi)^2 (24 m^2/s^2 here); the mean free path
+    d / (6 sqrt(2) phi g0) = 0.21 m is 100 cells. Answer: Theta = the balance times
+    h^2 / (h^2 + lambda^2), about 1e-4 of it."""
+    st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
+    g = strip_grid(1, 6, 0.002)
+    S = _solver(g, st, gravity=(0.0, 0.0))
+    S.state.phi = np.full(g.shape, 1e-3)
+    S.state.us = (g.yc * 10.0)[:, None].copy()
+    S.refresh()
+    clo = _kt_closure(st)
+    inner = slice(1, -1)
+    gam = S.state.shear_rate[inner, 0]
+    eq = kt.algebraic_temperature(1e-3, 0.5 * gam * gam, 0.0, 0.0, clo.rho_s, clo.d, clo.restitution,
+                                  clo.phi_max, clo.gap_min)
+    lam = kt.mean_free_path(1e-3, clo.d, clo.phi_max, clo.gap_min)
+    assert 0.2 < lam < 0.22 and np.all(eq > 20.0)
+    np.testing.assert_allclose(S.state.theta[inner, 0], eq * g.h**2 / (g.h**2 + lam**2), rtol=1e-10)
+    assert S.state.theta[inner, 0].max() < 2e-4 * eq.min()
+
+
+def _vertical_face_flow(S, rate):
+    """Solid y-face velocities v = rate * y (div u = rate in every cell between two open faces),
+    cell velocities zero (no shear)."""
+    g = S.grid
+    yf = np.arange(g.ny) * g.h
+    S.state.usy = np.where(g.ay > 0, rate * yf[:, None], 0.0)
+
+
+def test_algebraic_theta_leaves_out_the_compression_work():
+    """No shear, uniform dilation or compression of the solid face velocities (div u = +-20 1/s) at
+    phi = 0.55. The closure's balance G1 s^2 + (P1 - G0) div u s - L1 div u^2 = 0 heats a compressed
+    cell (the work -p_s div u > 0) and cools a dilated one. Answer: under dilation Theta is the
+    closure's value at div u = 20 (times the free-path factor); under compression the solver leaves
+    the compression work out (it reads div u = 0): Theta = 0 with no shear, where the closure's
+    balance at div u = -20 gives 0.014 m^2/s^2 (830 Pa of pressure: explicit, with no heat capacity,
+    it fed back and diverged a drum started from rest)."""
+    st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
+    clo = _kt_closure(st)
+    args = (clo.rho_s, clo.d, clo.restitution, clo.phi_max, clo.gap_min)
+    g = strip_grid(1, 6, 0.002)
+    inner = slice(1, -1)
+    lam = kt.mean_free_path(0.55, clo.d, clo.phi_max, clo.gap_min)
+    factor = g.h**2 / (g.h**2 + lam**2)
+    for rate in (20.0, -20.0):
+        S = _solver(g, st, gravity=(0.0, 0.0))
+        S.state.phi = np.full(g.shape, 0.55)
+        _vertical_face_flow(S, rate)
+        np.testing.assert_allclose(S._solid_divergence()[inner, 0], rate, rtol=1e-12)
+        S.refresh()
+        closure_value = kt.algebraic_temperature(0.55, 0.0, rate, 0.0, *args)
+        assert closure_value > 0
+        if rate > 0:
+            np.testing.assert_allclose(S.state.theta[inner, 0], closure_value * factor, rtol=1e-10)
+        else:
+            assert closure_value > 1e-2
+            assert not S.state.theta[inner, 0].any()
+
+
+def test_algebraic_time_step_keeps_the_rate_pressure_limit():
+    """Dense uniform shear (phi = 0.55, u = 10 y, no drag): with the algebraic Theta = H1 gamma_dot^2/G1
+    the kinetic pressure p_kt = P1 Theta grows as gamma_dot^2, an explicit bulk viscosity
+    zeta = dp/dgamma_dot = 2 p_kt / gamma_dot. Answer: the solver's one-sided 1 % difference gives
+    (1.01^2 - 1)/0.01 p_kt/gamma_dot = 2.01 p_kt/gamma_dot, and time_step is at most
+    rho_s phi h^2 / (4 zeta) (always in the algebraic mode)."""
+    st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
+    g = strip_grid(1, 6, 0.002)
+    S = _solver(g, st, gravity=(0.0, 0.0))
+    S.state.phi = np.full(g.shape, 0.55)
+    S.state.us = (g.yc * 10.0)[:, None].copy()
+    S.refresh()
+    inner = slice(1, -1)
+    gam = S.state.shear_rate[inner, 0]
+    p_kt = S.state.p_s[inner, 0] - S.pressure_of(S.state.phi, S.state.shear_rate, theta=0.0)[inner, 0]
+    assert np.all(p_kt > 0)
+    zeta = S._algebraic_rate_stiffness()[inner, 0]
+    np.testing.assert_allclose(zeta, 2.01 * p_kt / gam, rtol=1e-6)
+    limit = RHO * 0.55 * g.h**2 / (4.0 * zeta.max())
+    assert S.time_step() <= limit * (1 + 1e-12)
+
+
+def test_algebraic_mode_turns_the_drum_from_rest():
+    """The glass drum of 001 at 10 rpm, l/R = 1/15, kinetic theory with the algebraic Theta +
+    Schaeffer, bed at rest as the wall starts turning (it diverged within 3 ms before the free-path
+    cap and the compression rule). Answer: 0.3 s of steps stay finite, Theta below 0.5 m^2/s^2, solids
+    slower than 1 m/s (the wall moves at 0.079 m/s), mass conserved to 1e-12."""
+    from drumflow.case import build_case
+    from drumflow.continuum.model import build_solver, initial_bed, settings_of
+
+    case = build_case({"model": {"kind": "continuum", "continuum": {
+        "cell_size_over_radius": 1 / 15, "solid_stress": "kinetic_theory", "granular_temperature": "algebraic"}}})
+    S = build_solver(case, settings_of(case)).solver
+    initial_bed(S, case, "rest")
+    mass0 = float((S.state.phi * S.grid.volume).sum())
+    S.run(0.3)
+    st = S.state
+    assert st.time == pytest.approx(0.3)
+    assert np.all(np.isfinite(st.theta)) and st.theta.min() >= 0.0
+    assert 0.0 < st.theta.max() < 0.5
+    assert S.max_solid_speed() < 1.0
+    assert float((st.phi * S.grid.volume).sum()) == pytest.approx(mass0, rel=1e-12)
 
 
 # --- (c) positivity, empty cells -------------------------------------------------------------------

@@ -43,7 +43,10 @@ Kinetic theory: the granular temperature ``Theta`` (``Fields.theta``) enters eve
 :class:`SolidState` the solver builds (:meth:`ContinuumSolver.solid_state`; a bed at rest set up by
 :meth:`ContinuumSolver.set_bed_at_rest` has ``Theta = 0``, held by the frictional pressure alone).
 ``granular_temperature = "algebraic"``: :meth:`ContinuumSolver.refresh` sets Theta to the closure's
-local equilibrium. ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
+local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``), without the
+compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
+limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
+stably, but its angle came out 2.3 deg lower: docs/models.md). ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
 
     3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
         = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
@@ -74,7 +77,7 @@ from dataclasses import dataclass
 import numpy as np
 from . import operators as op
 from .closures.base import SolidState
-from .closures.kinetic_theory import radial_distribution
+from .closures.kinetic_theory import mean_free_path, radial_distribution
 from .granular_temperature import advance_granular_temperature
 from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
@@ -128,6 +131,7 @@ class ContinuumSolver:
         self.stress = closures.solid_stress
         # the kinetic-theory term (carries Theta), its mode ("transport" / "algebraic") and the wall
         self._kt = next((t for t in self.stress.terms if "granular_temperature" in t.extra_fields), None)
+        self._algebraic = self._kt is not None and self._kt.temperature == "algebraic"
         self.wall = closures.wall
         self._jj_wall = closures.wall.velocity_condition == "stress"  # partial slip (Johnson-Jackson)
         self.drag = closures.drag
@@ -294,7 +298,7 @@ class ContinuumSolver:
         algebraic granular temperature also Theta (:meth:`_algebraic_temperature`)."""
         self._stiffness_cache = None
         gamma = self._shear_rate(self.state.us, self.state.vs)
-        if self._kt is not None and self._kt.temperature == "algebraic":
+        if self._algebraic:
             self.state.theta = self._algebraic_temperature(gamma)
         ps, eta = self._stress(self.state.phi, gamma)
         self.state.shear_rate, self.state.p_s, self.state.eta = gamma, ps, eta
@@ -342,19 +346,39 @@ class ContinuumSolver:
         """``q`` averaged (volume-weighted) over the source groups of small cut cells."""
         return op.group_mean(q, self.grid.volume, self._source_group)
 
-    def _algebraic_temperature(self, gamma) -> np.ndarray:
+    def _algebraic_temperature(self, gamma, gain: float = 1.0) -> np.ndarray:
         """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
         production = dissipation + drag exchange) at the shear rate ``gamma``, the solid face
         divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``). Small
         cut cells read the sources (``gamma^2``, ``div u``) of their merged group, as in the
-        transport mode."""
+        transport mode. The local balance holds where the mean free path ``lambda`` is short against
+        a cell; beyond, Theta is capped at the velocity difference over a cell, ``Theta h^2 /
+        (h^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
+        ``max(div u, 0)``: dilation cools, but the compression work ``-p_s div u`` is left out (with
+        no heat capacity it fed back through the pressure and diverged; docs/models.md). ``gain``
+        multiplies the shear rate (:meth:`_algebraic_rate_stiffness`)."""
         s, g = self.state, self.grid
-        gamma_src = np.sqrt(self._group_mean(gamma * gamma))
-        st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=self._solid_divergence())
+        gamma_src = gain * np.sqrt(self._group_mean(gamma * gamma))
+        st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=np.maximum(self._solid_divergence(), 0.0))
         with np.errstate(invalid="ignore", over="ignore"):
             th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
+            lam = np.asarray(mean_free_path(s.phi, self._kt.d, self._kt.phi_max, self._kt.gap_min), dtype=float)
+            th = th * (g.h * g.h / (g.h * g.h + lam * lam))
         ok = g.active & (s.phi >= self.opt.phi_cfl) & np.isfinite(th)
         return np.where(ok, np.maximum(th, 0.0), 0.0)
+
+    def _algebraic_rate_stiffness(self) -> np.ndarray:
+        """``zeta = dp_s/d gamma_dot`` [Pa s] with the algebraic granular temperature, whose kinetic
+        pressure follows the shear rate at once (~ gamma_dot^2 in simple shear): a one-sided
+        difference of 1 % in the shear rate the balance reads (of the merged group in small cut
+        cells) at the current state (``state.p_s`` from :meth:`refresh`)."""
+        s = self.state
+        gamma_src = np.sqrt(self._group_mean(s.shear_rate * s.shear_rate))
+        th1 = self._algebraic_temperature(s.shear_rate, gain=1.01)
+        p1 = self.pressure_of(s.phi, s.shear_rate, theta=th1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zeta = np.maximum(p1 - s.p_s, 0.0) / (0.01 * gamma_src)
+        return np.where(gamma_src > 0, zeta, 0.0)
 
     def wall_slip(self) -> np.ndarray:
         """Signed tangential slip ``(u_s - u_rigid) . t`` [m/s] of the wall cells, ``t = (-n_y, n_x)``
@@ -449,13 +473,18 @@ class ContinuumSolver:
         c = self.wave_speed(s.phi, s.shear_rate)
         cmax = float(c[solid].max(initial=0.0))
         # a rate-dependent solid pressure (eq11_shear: p ~ gamma_dot^2) acts as an explicit bulk
-        # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta)
+        # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta);
+        # always on with the algebraic granular temperature, whose kinetic pressure follows the
+        # shear rate at once (zeta by a difference in the shear rate)
         dt = o.dt_max
-        if o.rate_pressure_dt_limit:
+        if o.rate_pressure_dt_limit or self._algebraic:
             gam = s.shear_rate
-            dp_rate = s.p_s - self.pressure_of(s.phi, np.zeros_like(gam))
             with np.errstate(divide="ignore", invalid="ignore"):
-                zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
+                if self._algebraic:
+                    zeta = np.where(solid, self._algebraic_rate_stiffness(), 0.0)
+                else:
+                    dp_rate = s.p_s - self.pressure_of(s.phi, np.zeros_like(gam))
+                    zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
                 ratio = np.where(zeta > 0, self.rho_s * np.maximum(s.phi, o.phi_cfl) * g.h * g.h / (4.0 * zeta), np.inf)
             dt = min(dt, float(ratio.min(initial=np.inf)))
         if umax > 0:

@@ -74,6 +74,15 @@ here (a frictional viscosity adds none, as in Fluent and OpenFOAM). With ``e = 1
 balance has no finite root for a sheared state and ``inf`` is returned; with ``C = 0`` (no shear)
 Theta = 0.
 
+Local equilibrium needs a mean free path (:func:`mean_free_path`, ``d / (6 sqrt(2) phi g0)``)
+short against the length over which the shear changes. In the dilute limit the balance above
+gives ``Theta = H1 gamma_dot^2 / G1 ~ (gamma_dot d)^2 / phi^2`` (the dilute viscosity does not
+vanish with phi, the dissipation does as phi^2): a fluctuation velocity of the order of the
+velocity difference over a free path. The solver caps it at the velocity difference over a cell
+of size ``h``, ``Theta h^2 / (h^2 + lambda^2)`` (interpretation, not in 004: a Knudsen-type
+correction of the local balance, which 004's Fluent runs did not need or did not state; in the
+dense layer ``lambda < 0.01 d`` and the factor is 1 within 1e-4).
+
 Friction coefficient kinetic theory imposes: in steady simple shear with the algebraic Theta,
 ``Theta = H1 gamma_dot^2 / G1`` and ``|tau| / p_s = sqrt(H1 G1) / P1`` -- a rate-independent friction
 coefficient that depends only on phi and e (:func:`simple_shear_friction`): 0.38 (20.7 deg) at
@@ -209,6 +218,17 @@ def algebraic_temperature(phi, strain_sq, div_u, k_fs, rho_s, d, e, phi_max, gap
             return math.inf
         s = (-b + math.sqrt(disc)) / (2.0 * g1)
     return s * s
+
+
+@ufunc(4)
+def mean_free_path(phi, d, phi_max, gap_min):
+    """Mean free path between collisions, ``lambda = d / (6 sqrt(2) phi g0)`` [m] (Chapman &
+    Cowling's dilute gas, ``sqrt(2) pi n d^2`` collisions per unit length with
+    ``n = 6 phi / (pi d^3)``, times the Enskog factor ``g0``); ``inf`` for ``phi <= 0``."""
+    ph = max(phi, 0.0)
+    if ph <= 0.0:
+        return math.inf
+    return d / (6.0 * math.sqrt(2.0) * ph * radial_distribution(ph, phi_max, gap_min))
 
 
 @ufunc(4)
