@@ -46,7 +46,8 @@ Kinetic theory: the granular temperature ``Theta`` (``Fields.theta``) enters eve
 local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``), without the
 compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
 limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
-stably, but its angle came out 2.3 deg lower: docs/models.md). ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
+stably, but its angle came out 2.7 deg lower; halving the limited step changes it by 0.01 deg:
+docs/models.md). ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
 
     3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
         = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
