@@ -156,6 +156,10 @@ def profile_numbers(p):
     out["theta_at_interface"] = float(np.interp(zi, z, th))
     out["theta_mean_passive_normal"] = float(th[pas].mean()) if pas.any() else float("nan")
     out["theta_interface_over_max"] = out["theta_at_interface"] / out["theta_max_normal"]
+    # the shear rate where the velocity turns, over its largest value in the bed: a local Theta
+    # (algebraic: ~ gamma_dot^2) can fall to zero at the interface only if the shear does
+    gam = p["shear_rate"]
+    out["shear_rate_interface_over_max"] = float(np.interp(zi, z, gam)) / float(gam[inside].max())
     return out
 
 
@@ -216,7 +220,8 @@ def run_one(name, mesh, duration, outdir=HERE, overrides=None):
 
 KEYS = ["run", "e", "rpm", "mesh", "status", "angle_deg", "angle_midchord_deg", "angle_std_deg", "flowing_depth_mm",
         "interface_depth_normal_mm", "bed_depth_normal_mm", "theta_mean_active_normal", "theta_max_normal",
-        "z_theta_max_mm", "theta_at_interface", "theta_interface_over_max", "theta_mean_passive_normal",
+        "z_theta_max_mm", "theta_at_interface", "theta_interface_over_max", "shear_rate_interface_over_max",
+        "theta_mean_passive_normal",
         "theta_mean_active_cells", "active_cells", "theta_mean_other_bed_cells", "surface_speed_m_s", "regime",
         "steady", "averaged_from_s", "simulated_s", "wall_s", "mass_drift", "fill_realised", "note"]
 
@@ -262,10 +267,12 @@ def trend_lines(rows):
     fr = [r for r in ok.values() if r.get("theta_interface_over_max") is not None]
     if fr:
         worst = max(r["theta_interface_over_max"] for r in fr)
-        lines.append(f"4. Theta falls to zero at the active/passive interface (004 Fig. 7): Theta(interface)/max Theta "
-                     f"on the centre normal = " + ", ".join(f"{r['run']}: {r['theta_interface_over_max']:.3f}" for r in fr)
+        lines.append("4. Theta falls to zero at the active/passive interface (004 Fig. 7): Theta(interface)/max Theta "
+                     "on the centre normal = " + ", ".join(f"{r['run']}: {r['theta_interface_over_max']:.3f}" for r in fr)
                      + f" (largest {worst:.3f}); mean Theta below the interface / max: "
-                     + ", ".join(f"{r['run']}: {r['theta_mean_passive_normal'] / r['theta_max_normal']:.3f}" for r in fr))
+                     + ", ".join(f"{r['run']}: {r['theta_mean_passive_normal'] / r['theta_max_normal']:.3f}" for r in fr)
+                     + "; shear rate at the interface / max on the normal: "
+                     + ", ".join(f"{r['run']}: {r['shear_rate_interface_over_max']:.3f}" for r in fr))
     return lines
 
 
@@ -282,15 +289,15 @@ def write_table(rows, mesh):
              + ", ".join(f"{k} = {v!r}" for k, v in settings.items()), "",
              "| run | e | rpm | angle [deg] | frame std [deg] | flowing depth [mm] | interface depth, centre normal [mm] | "
              "mean Theta active, normal [m^2/s^2] | max Theta normal [m^2/s^2] | Theta(interface)/max | "
-             "mean Theta active cells [m^2/s^2] | steady | sim s | wall s | note |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "shear rate (interface)/max | mean Theta active cells [m^2/s^2] | steady | sim s | wall s | note |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['run']} | {fmt(r['e'], '.2f')} | {fmt(r['rpm'], '.2f')} | {fmt(r.get('angle_deg'), '.1f')} | "
             f"{fmt(r.get('angle_std_deg'), '.1f')} | {fmt(r.get('flowing_depth_mm'), '.1f')} | "
             f"{fmt(r.get('interface_depth_normal_mm'), '.1f')} | {fmt(r.get('theta_mean_active_normal'), '.3g')} | "
             f"{fmt(r.get('theta_max_normal'), '.3g')} | {fmt(r.get('theta_interface_over_max'), '.3f')} | "
-            f"{fmt(r.get('theta_mean_active_cells'), '.3g')} | {r.get('steady', '')} | {fmt(r.get('simulated_s'), '.1f')} | "
+            f"{fmt(r.get('shear_rate_interface_over_max'), '.3f')} | {fmt(r.get('theta_mean_active_cells'), '.3g')} | {r.get('steady', '')} | {fmt(r.get('simulated_s'), '.1f')} | "
             f"{fmt(r.get('wall_s'), '.0f')} | {r.get('note', '')} |")
     lines += ["", "Trends (004's own values are only in its Figs. 5, 7, 9, 10; the OCR text gives no numbers):", ""]
     lines += trend_lines(rows)

@@ -1,0 +1,51 @@
+"""Where the bed joins the drum's rotation, read from a sweep's ``table.csv`` and ``profiles.csv``.
+
+For each run, on the centre normal (mean fields): the drum-frame speed |u - omega x r| at the
+zero-velocity interface as a fraction of its value at the free surface, the depth where it has
+fallen to 10 % of that value (the bottom of the sheared bed), and Theta and the shear rate there.
+004's Theta falls to zero at its interface; a local Theta can do so only where the shear stops.
+
+    python validation/continuum_004_trends/creep_depth.py [FOLDER]   (default: this folder)
+"""
+
+from __future__ import annotations
+
+import csv
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def creep_rows(folder: Path) -> list[str]:
+    with open(folder / "table.csv") as fh:
+        table = {r["run"]: r for r in csv.DictReader(fh)}
+    profiles: dict[str, list[list[float]]] = {}
+    with open(folder / "profiles.csv") as fh:
+        for r in csv.DictReader(fh):
+            profiles.setdefault(r["run"], []).append(
+                [float(r[k]) for k in ("z_mm", "u_drum_frame_m_s", "theta_m2_s2", "shear_rate_1_s")])
+    lines = []
+    for run, rows in profiles.items():
+        depth = table[run].get("interface_depth_normal_mm")
+        if not depth:
+            continue
+        z, u_drum, theta, gamma = np.array(rows).T
+        inside = z >= 0
+        z_i = float(depth)
+        u_surface = float(u_drum[inside][0])
+        below = np.nonzero(inside & (u_drum < 0.1 * u_surface))[0]
+        z_10 = float(z[below[0]]) if below.size else float("nan")
+        theta_max = float(theta[inside].max())
+        lines.append(
+            f"{run}: interface {z_i:.1f} mm, drum-frame speed there {np.interp(z_i, z, u_drum) / u_surface:.2f} of "
+            f"the surface's {u_surface:.3f} m/s; 10 % of it at {z_10:.1f} mm, where Theta/max = "
+            f"{np.interp(z_10, z, theta) / theta_max:.3f} and the shear rate {np.interp(z_10, z, gamma):.2f} 1/s "
+            f"(at the interface: Theta/max {np.interp(z_i, z, theta) / theta_max:.3f}, shear rate "
+            f"{np.interp(z_i, z, gamma):.2f} 1/s)")
+    return lines
+
+
+if __name__ == "__main__":
+    folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent
+    print("\n".join(creep_rows(folder)))
