@@ -347,7 +347,7 @@ class ContinuumSolver:
         """``q`` averaged (volume-weighted) over the source groups of small cut cells."""
         return op.group_mean(q, self.grid.volume, self._source_group)
 
-    def _algebraic_temperature(self, gamma, gain: float = 1.0) -> np.ndarray:
+    def _algebraic_temperature(self, gamma) -> np.ndarray:
         """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
         production = dissipation + drag exchange) at the shear rate ``gamma``, the solid face
         divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``). Small
@@ -356,10 +356,12 @@ class ContinuumSolver:
         a cell; beyond, Theta is capped at the velocity difference over a cell, ``Theta h^2 /
         (h^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
         ``max(div u, 0)``: dilation cools, but the compression work ``-p_s div u`` is left out (with
-        no heat capacity it fed back through the pressure and diverged; docs/models.md). ``gain``
-        multiplies the shear rate (:meth:`_algebraic_rate_stiffness`)."""
+        no heat capacity it fed back through the pressure and diverged; docs/models.md)."""
+        return self._local_balance_temperature(np.sqrt(self._group_mean(gamma * gamma)))
+
+    def _local_balance_temperature(self, gamma_src) -> np.ndarray:
+        """:meth:`_algebraic_temperature` at the shear rate ``gamma_src`` the balance reads."""
         s, g = self.state, self.grid
-        gamma_src = gain * np.sqrt(self._group_mean(gamma * gamma))
         st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=np.maximum(self._solid_divergence(), 0.0))
         with np.errstate(invalid="ignore", over="ignore"):
             th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
@@ -375,7 +377,7 @@ class ContinuumSolver:
         cells) at the current state (``state.p_s`` from :meth:`refresh`)."""
         s = self.state
         gamma_src = np.sqrt(self._group_mean(s.shear_rate * s.shear_rate))
-        th1 = self._algebraic_temperature(s.shear_rate, gain=1.01)
+        th1 = self._local_balance_temperature(1.01 * gamma_src)
         p1 = self.pressure_of(s.phi, s.shear_rate, theta=th1)
         with np.errstate(divide="ignore", invalid="ignore"):
             zeta = np.maximum(p1 - s.p_s, 0.0) / (0.01 * gamma_src)
