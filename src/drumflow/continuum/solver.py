@@ -105,7 +105,7 @@ class SolverOptions:
     face_memory: float = 0.5  # m of the face momentum interpolation (0: plain Rhie-Chow)
     implicit_solid_pressure: bool = True  # linearised backward-Euler solid pressure
     shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
-    rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap)
+    rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
 
