@@ -122,3 +122,40 @@ def test_tiled_subset_solver_matches_spsolve_when_only_a_bed_couples():
         ref = spla.spsolve(A.tocsc(), b)
         np.testing.assert_allclose(x, ref, rtol=1e-10, atol=1e-14 * np.abs(ref).max())
     assert solver.rebuilds == 3  # top = 3 twice: the same tiles, the kept factorisation pattern
+
+
+def test_several_right_hand_sides_on_one_factorisation_equal_separate_solves():
+    """``solve(data, B)`` with ``B`` of shape (n, 2) (the segregated stress solve's u' and v'):
+    each column equals a solve of its own, for the fixed-pattern and the tiled solver, with one
+    factorisation per call."""
+    g, index = _grid_and_index()
+    n = int(g.active.sum())
+    ones = np.ones(g.shape)
+    r, c, _ = op.poisson_matrix(index, g.ax, g.ay, ones, ones)
+    jj, ii = np.nonzero(g.active)
+    rng = np.random.default_rng(8)
+    bed = np.zeros(g.shape)
+    bed[:6] = 1.0
+    bx = bed * np.roll(bed, 1, axis=1) * 10.0 ** rng.uniform(-3, 1, g.shape)
+    by = bed * np.roll(bed, 1, axis=0) * 10.0 ** rng.uniform(-3, 1, g.shape)
+    _, _, v = op.poisson_matrix(index, g.ax, g.ay, bx, by)
+    V = g.volume[g.active]
+    B = rng.normal(size=(n, 2))
+    ref = spla.spsolve((sp.coo_matrix((v, (r, c)), shape=(n, n)) + sp.diags(V)).tocsc(), B)
+    for solver in (linsolve.SymmetricPatternSolver(r, c, n), linsolve.TiledSubsetSolver(r, c, n, jj // 4, ii // 4)):
+        X = solver.solve(solver.values(v, V), B)
+        assert X.shape == (n, 2)
+        np.testing.assert_allclose(X, ref, rtol=1e-10, atol=1e-13 * np.abs(ref).max())
+        for k in range(2):
+            np.testing.assert_allclose(X[:, k], solver.solve(solver.values(v, V), B[:, k]), rtol=1e-12, atol=1e-15)
+    plain = linsolve.SymmetricPatternSolver(r, c, n)
+    plain.solve(plain.values(v, V), B)
+    assert plain.factorisations == 1
+
+
+def test_coo_matvec_sums_duplicate_triplets():
+    rng = np.random.default_rng(9)
+    rows, cols = rng.integers(0, 30, 400), rng.integers(0, 30, 400)
+    vals, x = rng.normal(size=400), rng.normal(size=30)
+    ref = sp.coo_matrix((vals, (rows, cols)), shape=(30, 30)).tocsr() @ x
+    np.testing.assert_allclose(linsolve.coo_matvec(rows, cols, vals, x, 30), ref, rtol=1e-12, atol=1e-12)

@@ -112,7 +112,11 @@ class SymmetricPatternSolver:
         return (U + U.T - sp.diags(U.diagonal())).tocsc()
 
     def solve(self, data: np.ndarray, b: np.ndarray) -> np.ndarray:
-        """Solve ``A x = b`` for the data array of a matrix from :meth:`values`."""
+        """Solve ``A x = b`` for the data array of a matrix from :meth:`values`; ``b`` of shape
+        ``(n,)``, or ``(n, k)`` for ``k`` right-hand sides on one factorisation."""
+        b = np.asarray(b, dtype=float)
+        if b.ndim == 2:
+            return self._solve_columns(data, b)
         if _qdldl is not None:
             # QDLDL reads the CSC arrays of the upper triangle (no scipy conversion per step)
             upper = _CSC(self.indptr, self.indices, np.ascontiguousarray(data, dtype=float), (self.n, self.n))
@@ -130,6 +134,24 @@ class SymmetricPatternSolver:
         self.fallbacks += 1
         return spla.splu(self.to_csc(data), permc_spec="MMD_AT_PLUS_A").solve(np.asarray(b, dtype=float))
 
+    def _solve_columns(self, data: np.ndarray, B: np.ndarray) -> np.ndarray:
+        """The columns of ``B``, the first through :meth:`solve` (which factorises), the others
+        on the factorisation it left (or SuperLU's, if it fell back)."""
+        X = np.empty_like(B)
+        if B.shape[1] == 0:
+            return X
+        fallbacks = self.fallbacks
+        X[:, 0] = self.solve(data, np.ascontiguousarray(B[:, 0]))
+        if self.fallbacks == fallbacks:
+            for k in range(1, B.shape[1]):
+                X[:, k] = self._factor.solve(np.ascontiguousarray(B[:, k]))
+            if np.isfinite(X).all():
+                return X
+        lu = spla.splu(self.to_csc(data), permc_spec="MMD_AT_PLUS_A")
+        for k in range(B.shape[1]):
+            X[:, k] = lu.solve(np.ascontiguousarray(B[:, k]))
+        return X
+
 
 class TiledSubsetSolver:
     """SPD systems on a fixed pattern whose off-diagonal entries vanish outside a slowly moving set
@@ -144,7 +166,8 @@ class TiledSubsetSolver:
     new one would, so a resumed run factorises as the uninterrupted one.
 
     Same calling convention as :class:`SymmetricPatternSolver`:
-    ``solve(values(vals, diagonal), b)`` with ``vals`` the triplet values of ``rows, cols``."""
+    ``solve(values(vals, diagonal), b)`` with ``vals`` the triplet values of ``rows, cols``, ``b``
+    of shape ``(n,)`` or ``(n, k)``."""
 
     def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int, tile_row: np.ndarray, tile_col: np.ndarray,
                  cache_size: int = 8):
@@ -171,7 +194,7 @@ class TiledSubsetSolver:
         b = np.asarray(b, dtype=float)
         nz = vals[self._off] != 0.0
         dsum = diag + np.bincount(self.rows[self._on], weights=vals[self._on], minlength=self.n)
-        x = b / dsum
+        x = b / (dsum[:, None] if b.ndim == 2 else dsum)
         if not nz.any():
             return x
         tiles = np.zeros(self._shape, dtype=bool)
@@ -246,6 +269,15 @@ class NonsymmetricSolver:
             lu = spla.splu(A, permc_spec="NATURAL", diag_pivot_thresh=self.diag_pivot_thresh)
             x[order] = lu.solve(b[order])
         return x
+
+
+@njit(cache=True)
+def coo_matvec(rows, cols, vals, x, n):
+    """``y = A x`` for the ``n x n`` matrix of COO triplets (duplicates summed)."""
+    y = np.zeros(n)
+    for k in range(rows.size):
+        y[rows[k]] += vals[k] * x[cols[k]]
+    return y
 
 
 @njit(cache=True)

@@ -155,7 +155,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
         solver = ContinuumSolver(grid, closures, case.material.particle_density_kg_m3, case.fluid.density_kg_m3,
                                  case.fluid.viscosity_pa_s, gravity=(0.0, -g), walls=WallMotion(omega=omega),
                                  options=SolverOptions(courant=s.courant,
-                                                         implicit_solid_pressure=s.solid_pressure_coupling == "implicit"))
+                                                         implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
+                                                         segregated_stress=s.stress_solve == "segregated"))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))

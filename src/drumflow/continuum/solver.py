@@ -84,7 +84,7 @@ from .closures.end_walls import NoEndWalls
 from .closures.kinematics import shear_rate as shear_rate_ufunc
 from .fields import Fields
 from .grid import Grid, small_cell_groups
-from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver, nested_dissection_order
+from .linsolve import NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver, coo_matvec, nested_dissection_order
 from .walls import WallMotion
 
 
@@ -108,6 +108,7 @@ class SolverOptions:
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
+    segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
 
 
 class ContinuumSolver:
@@ -164,6 +165,7 @@ class ContinuumSolver:
         # conduction) factorise only the 8 x 8 tiles of the grid that hold a coupled cell
         self._solid_pressure_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
         self._theta_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        self._stress_iso_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
         cells = nested_dissection_order(ii, jj)
         self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
@@ -426,6 +428,37 @@ class ContinuumSolver:
         np.add.at(self._wall_rhs, me + N, coef * (nx_ * nx_ * dy - nx_ * ny_ * dx))
         return np.concatenate([r, rows]), np.concatenate([c, cols]), np.concatenate([v, vals])
 
+    def _segregated_stress_solve(self, r, c, v, diag, rhs, etax, etay, eta_t) -> np.ndarray:
+        """The implicit solid stress with ``u'`` and ``v'`` apart, on one SPD matrix: the
+        predictor ``(D + S) x = b`` (``S`` the full stress operator of :func:`.operators.stress_matrix`
+        and the wall terms, triplets ``r, c, v``; ``D`` the diagonal ``diag``) is solved as
+        ``(D + S_iso) x^{n+1} = b + (S_iso - S) x^n``, ``x^n`` the deviation velocity of the old
+        state and ``S_iso`` the component-wise operator ``-div(4/3 eta grad q)`` (compact face
+        differences, harmonic face viscosities ``etax, etay``) plus the no-slip wall term
+        ``eta A_w/delta`` (the same for both components). The lagged part holds the cross-derivative terms and the difference of the tangential
+        coefficient (1) from 4/3 -- OpenFOAM's split of the viscous term (the component-wise
+        Laplacian implicit, ``div(eta dev2(grad(u)^T))`` explicit), with the implicit coefficient
+        raised from eta to 4/3 eta. A steady state is the coupled system's exactly. Stability:
+        for any eta >= 0, ``2 eta D':D' <= 2 eta |grad u|^2 = 3/2 (4/3 eta |grad u|^2)``, so the
+        eigenvalues of ``(D + S_iso)^{-1} (D + S)`` lie in (0, 3/2] and the lag's amplification
+        in [-1/2, 1) (for constant eta its largest modulus is 1/4 at dt -> infinity). Only with
+        no-slip walls: a slip wall (Johnson-Jackson) leaves a rigid rotation of the deviation
+        velocity stress-free under ``S`` but not under ``S_iso``, and the lag then relaxes it by
+        ``D/(D + S_iso)`` a step (0.9995 measured), so that wall keeps the coupled solve."""
+        g, s = self.grid, self.state
+        act = g.active
+        n = self.n
+        x_old = np.concatenate([(s.us - self._srefx)[act], (s.vs - self._srefy)[act]])
+        fr, fc, fv = op.poisson_matrix(self.index, g.ax, g.ay, (4.0 / 3.0) * etax, (4.0 / 3.0) * etay)
+        wall = np.where(self._solid_noslip > 0, eta_t * g.wall_area / np.where(g.wall_dist > 0, g.wall_dist, 1.0),
+                        0.0)[act]
+        iso = lambda q: coo_matvec(fr, fc, fv, q, n) + wall * q  # noqa: E731
+        lagged = np.concatenate([iso(x_old[:n]), iso(x_old[n:])]) - coo_matvec(r, c, v, x_old, 2 * n)
+        b = rhs + lagged
+        M = self._stress_iso_solver.values(fv, diag + wall)
+        X = self._stress_iso_solver.solve(M, np.stack([b[:n], b[n:]], axis=1))
+        return np.concatenate([X[:, 0], X[:, 1]])
+
     def _advance_temperature(self, dt, phi_old, k_fs) -> None:
         """Theta^{n+1} by :func:`.granular_temperature.advance_granular_temperature` (transport),
         with the step's solid face fluxes (first-order upwind in ``phi_old``), its shear rate (the
@@ -587,9 +620,12 @@ class ContinuumSolver:
         rhs = np.concatenate([(V * (rsu - A_eff * self._srefx))[act], (V * (rsv - A_eff * self._srefy))[act]])
         if self._wall_rhs is not None:
             rhs = rhs + self._wall_rhs
-        two_n = np.arange(2 * n)
-        sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
-                                            np.concatenate([v, diag, diag]), rhs)
+        if o.segregated_stress and not self._jj_wall:
+            sol = self._segregated_stress_solve(r, c, v, diag, rhs, etax, etay, eta_t)
+        else:
+            two_n = np.arange(2 * n)
+            sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
+                                                np.concatenate([v, diag, diag]), rhs)
         us_star = np.zeros(g.shape); vs_star = np.zeros(g.shape)
         us_star[act] = sol[:n] + self._srefx[act]
         vs_star[act] = sol[n:] + self._srefy[act]

@@ -125,6 +125,12 @@ class ContinuumSettings(BaseModel):
         description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
         "limit) or explicit (c dt/h < 0.5; the stable choice for a very stiff E_r such as the printed 5e7 Pa)",
     )
+    stress_solve: Literal["segregated", "coupled"] = Field(
+        "segregated",
+        description="implicit solid stress: u and v on one SPD matrix (4/3 eta Laplacian) with the cross terms lagged "
+        "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
+        "Johnson-Jackson wall always uses the coupled one",
+    )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
     output_interval_s: float = Field(0.1, gt=0, description="interval between written fields [s]")
