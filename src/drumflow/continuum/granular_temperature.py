@@ -77,6 +77,13 @@ def kinetic_coefficients(closure, phi):
     return p1, h1, l1, g1, g0
 
 
+def _scatter(values, mask) -> np.ndarray:
+    """An array of ``mask``'s shape holding ``values`` where ``mask`` is set, 0 elsewhere."""
+    out = np.zeros(mask.shape)
+    out[mask] = values
+    return out
+
+
 def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs, closure, grid, *,
                                  index=None, phi_cfl=1e-4, wall=None, wall_slip=None,
                                  theta_floor=THETA_FLOOR, linear_solver=None, rate_cap=np.inf) -> np.ndarray:
@@ -117,7 +124,8 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     rho_s = closure.rho_s
     V = np.where(act, g.volume, 1.0)
 
-    p1, h1, l1, g1, g0 = kinetic_coefficients(closure, phi)
+    # the coefficients only where Theta lives (the rest of the drum is set to Theta = 0 below)
+    p1, h1, l1, g1, g0 = (_scatter(q, live) for q in kinetic_coefficients(closure, phi[live]))
     b = (p1 - g0) * div_u
     sink = g1 * s_n + 3.0 * k_fs + np.maximum(b, 0.0)
     source = 2.0 * h1 * s_p * strain_sq + l1 * s_p * div_u * div_u + np.maximum(-b, 0.0) * th
@@ -143,8 +151,8 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     diag = np.where(live, diag, V)
     rhs = np.where(live, rhs, 0.0)
 
-    kappa = np.where(live, kt.conductivity(phi, th, rho_s, closure.d, closure.restitution, closure.phi_max,
-                                           closure.gap_min), 0.0)
+    kappa = _scatter(kt.conductivity(phi[live], th[live], rho_s, closure.d, closure.restitution, closure.phi_max,
+                                     closure.gap_min), live)
     kx, ky = op.face_harmonic(kappa, g.ax, g.ay)
     if kx.any() or ky.any():
         r, c, v = op.poisson_matrix(index, g.ax, g.ay, kx, ky)

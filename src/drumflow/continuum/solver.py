@@ -197,6 +197,7 @@ class ContinuumSolver:
         self.last_dt = 0.0
         self.last_limiter = 1.0
         self._stiffness_cache = None
+        self._raw_pressure = None
 
     # ------------------------------------------------------------------------------------------
     # set-up helpers
@@ -328,6 +329,8 @@ class ContinuumSolver:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             # I = gamma d / sqrt(p/rho) divides by a vanishing pressure in empty cells (-> mu_d)
             res = self.stress.evaluate(self.solid_state(phi, gamma))
+        # kept for pressure_stiffness (evaluate's pressure is pressure_of's, the same arithmetic)
+        self._raw_pressure = ((phi, gamma, self.state.theta), np.asarray(res.pressure, dtype=float))
         act = self.grid.active
         return np.where(act, res.pressure, 0.0), np.where(act, np.nan_to_num(res.viscosity, posinf=1e300), 0.0)
 
@@ -484,7 +487,11 @@ class ContinuumSolver:
         if last is not None and all(x is y for x, y in zip(key, last[0])):
             return last[1]
         eps = 1e-7
-        p0 = self.pressure_of(phi, gamma)
+        raw = self._raw_pressure  # the closure's pressure of the last _stress, if of this state
+        if raw is not None and all(x is y for x, y in zip(key, raw[0])):
+            p0 = raw[1]
+        else:
+            p0 = self.pressure_of(phi, gamma)
         p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), gamma)
         stiff = np.maximum(p1 - p0, 0.0) / eps
         self._stiffness_cache = (key, stiff)
