@@ -93,6 +93,29 @@ def test_uniform_shear_relaxes_to_the_algebraic_temperature(k_fs):
     assert np.ptp(theta) < 1e-12 * eq
 
 
+def test_uniform_shear_of_a_dilute_cell_relaxes_to_the_free_path_capped_temperature():
+    """The same uniform shear (20 1/s, no drag) at phi = 0.02 on cells of h = 1 cm: the mean free
+    path d/(6 sqrt(2) phi g0) = 8.6 mm is close to h, so the production carries
+    f_K = h^2/(h^2 + lambda^2) = 0.57. Answer: the steady state is f_K times the closure's
+    algebraic_temperature (production f_K 2 H1 s D':D' = dissipation G1 s^3), the algebraic mode's
+    capped value; without the factor it would be 1/f_K = 1.7 times higher."""
+    st = ContinuumSettings(solid_stress="kinetic_theory")
+    clo = _kt_closure(st)
+    g = strip_grid(2, 2, 0.01)
+    phi = np.full(g.shape, 0.02)
+    zero = np.zeros(g.shape)
+    gam = 20.0
+    theta = np.zeros(g.shape)
+    for _ in range(3000):
+        theta = advance_granular_temperature(theta, phi, 1e-2, zero, zero, 0.0, 0.5 * gam * gam, 0.0, clo, g)
+    eq = float(kt.algebraic_temperature(0.02, 0.5 * gam * gam, 0.0, 0.0, clo.rho_s, clo.d, clo.restitution,
+                                        clo.phi_max, clo.gap_min))
+    lam = float(kt.mean_free_path(0.02, clo.d, clo.phi_max, clo.gap_min))
+    f_k = g.h ** 2 / (g.h ** 2 + lam ** 2)
+    assert 0.5 < f_k < 0.65
+    assert theta.mean() == pytest.approx(f_k * eq, rel=1e-3)
+
+
 def test_algebraic_mode_sets_theta_from_the_closure():
     """granular_temperature = "algebraic": after refresh Theta is the closure's algebraic_temperature
     at the state's shear rate (0 for a bed at rest), times the free-path factor h^2/(h^2 + lambda^2)
