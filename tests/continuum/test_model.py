@@ -167,6 +167,22 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
         assert "\n" not in msg and msg.startswith(field), msg
 
 
+def test_numerical_options_reach_the_solver():
+    """``stress_solve`` and ``acoustic_courant_implicit`` (default by closure: 3 with kinetic
+    theory, 2 with mu(I)) arrive in the solver's options; an out-of-range factor is refused."""
+    def options(**cont):
+        case = build_case({"model": {"kind": "continuum", "continuum": dict(STABLE, **cont)}})
+        return cm.build_solver(case, cm.settings_of(case)).solver.opt
+
+    assert options().acoustic_courant_implicit == 2.0 and options().segregated_stress
+    kt = options(solid_stress="kinetic_theory")
+    assert kt.acoustic_courant_implicit == 3.0
+    set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled")
+    assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress
+    with pytest.raises(CaseError, match="model.continuum.acoustic_courant_implicit"):
+        build_case({"model": {"kind": "continuum", "continuum": {"acoustic_courant_implicit": 9}}})
+
+
 def test_fill_height_and_steady_window():
     R = 0.075
     assert cm.segment_surface_height(R, 0.5) == pytest.approx(0.0, abs=1e-12)

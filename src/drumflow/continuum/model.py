@@ -138,6 +138,14 @@ class Setup:
     speed_limit: float
 
 
+def acoustic_courant_implicit(s) -> float:
+    """The settings' ``acoustic_courant_implicit``, else the closure's default: 3 with kinetic theory,
+    2 with mu(I) (measured on the default drum at l/R = 1/37.5, docs/models.md)."""
+    if s.acoustic_courant_implicit is not None:
+        return float(s.acoustic_courant_implicit)
+    return 3.0 if s.solid_stress == "kinetic_theory" else 2.0
+
+
 def build_solver(case, s: ContinuumSettings) -> Setup:
     """Grid, closures and the solver of a case (state all zero)."""
     from .closures.registry import build_closures
@@ -156,7 +164,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  case.fluid.viscosity_pa_s, gravity=(0.0, -g), walls=WallMotion(omega=omega),
                                  options=SolverOptions(courant=s.courant,
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
-                                                         segregated_stress=s.stress_solve == "segregated"))
+                                                         segregated_stress=s.stress_solve == "segregated",
+                                                         acoustic_courant_implicit=acoustic_courant_implicit(s)))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))

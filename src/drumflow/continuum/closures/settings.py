@@ -131,6 +131,12 @@ class ContinuumSettings(BaseModel):
         "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
         "Johnson-Jackson wall always uses the coupled one",
     )
+    acoustic_courant_implicit: float | None = Field(
+        None, gt=0, le=8,
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
+        "linearisation); default 3 with kinetic_theory (its steps then reach 1e-3 s), 2 with mu_i (whose eq 11 is "
+        "stiffer and more convex: at 3 its angle wanders); docs/models.md",
+    )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
     output_interval_s: float = Field(0.1, gt=0, description="interval between written fields [s]")
