@@ -108,6 +108,7 @@ class SolverOptions:
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
+    acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
 
 
@@ -514,7 +515,7 @@ class ContinuumSolver:
         uf_f = max(float(np.abs(s.ufx)[g.ax > 0].max(initial=0.0)), float(np.abs(s.ufy)[g.ay > 0].max(initial=0.0)))
         umax = max(us_f, uf_f)
         c = self.wave_speed(s.phi, s.shear_rate)
-        cmax = float(c[solid].max(initial=0.0))
+        cmax = float(c[solid & (g.alpha >= o.acoustic_alpha_min)].max(initial=0.0))
         # a rate-dependent solid pressure (eq11_shear: p ~ gamma_dot^2) acts as an explicit bulk
         # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta);
         # always on with the algebraic granular temperature, whose kinetic pressure follows the
