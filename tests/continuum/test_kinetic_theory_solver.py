@@ -71,23 +71,29 @@ def test_homogeneous_cooling_follows_haffs_law():
 # --- (b) uniform simple shear --------------------------------------------------------------------
 
 
+def _uniform_shear(phi, k_fs, dt, steps, gam=20.0):
+    """(Theta after ``steps`` of ``dt`` from 0, the closure's algebraic_temperature, the closure,
+    the grid) for a fixed uniform shear rate ``gam`` (D':D' = gam^2/2, no dilation, no flux, no
+    gradients: no conduction) at solid fraction ``phi`` on 2 x 2 cells of 1 cm."""
+    clo = _kt_closure(ContinuumSettings(solid_stress="kinetic_theory"))
+    g = strip_grid(2, 2, 0.01)
+    phis = np.full(g.shape, phi)
+    zero = np.zeros(g.shape)
+    theta = np.zeros(g.shape)
+    for _ in range(steps):
+        theta = advance_granular_temperature(theta, phis, dt, zero, zero, 0.0, 0.5 * gam * gam, k_fs, clo, g)
+    eq = float(kt.algebraic_temperature(phi, 0.5 * gam * gam, 0.0, k_fs, clo.rho_s, clo.d, clo.restitution,
+                                        clo.phi_max, clo.gap_min))
+    return theta, eq, clo, g
+
+
 @pytest.mark.parametrize("k_fs", [0.0, 500.0], ids=["no_drag", "drag"])
 def test_uniform_shear_relaxes_to_the_algebraic_temperature(k_fs):
     """A fixed uniform shear rate gamma_dot = 20 1/s (D':D' = gamma_dot^2/2, no dilation, no flux,
     no gradients: no conduction) at phi = 0.55, started from Theta = 0. Answer: the steady state of
     002 eq 14 is the local balance production = dissipation + drag exchange, the closure's
     algebraic_temperature; the transport reaches it within 1 %."""
-    st = ContinuumSettings(solid_stress="kinetic_theory")
-    clo = _kt_closure(st)
-    g = strip_grid(2, 2, 0.01)
-    phi = np.full(g.shape, 0.55)
-    zero = np.zeros(g.shape)
-    gam = 20.0
-    theta = np.zeros(g.shape)
-    for _ in range(1500):
-        theta = advance_granular_temperature(theta, phi, 2e-4, zero, zero, 0.0, 0.5 * gam * gam, k_fs, clo, g)
-    eq = float(kt.algebraic_temperature(0.55, 0.5 * gam * gam, 0.0, k_fs, clo.rho_s, clo.d, clo.restitution,
-                                        clo.phi_max, clo.gap_min))
+    theta, eq, _, _ = _uniform_shear(0.55, k_fs, 2e-4, 1500)
     assert eq > 0
     assert theta.mean() == pytest.approx(eq, rel=0.01)
     assert np.ptp(theta) < 1e-12 * eq
@@ -99,17 +105,7 @@ def test_uniform_shear_of_a_dilute_cell_relaxes_to_the_free_path_capped_temperat
     f_K = h^2/(h^2 + lambda^2) = 0.57. Answer: the steady state is f_K times the closure's
     algebraic_temperature (production f_K 2 H1 s D':D' = dissipation G1 s^3), the algebraic mode's
     capped value; without the factor it would be 1/f_K = 1.7 times higher."""
-    st = ContinuumSettings(solid_stress="kinetic_theory")
-    clo = _kt_closure(st)
-    g = strip_grid(2, 2, 0.01)
-    phi = np.full(g.shape, 0.02)
-    zero = np.zeros(g.shape)
-    gam = 20.0
-    theta = np.zeros(g.shape)
-    for _ in range(3000):
-        theta = advance_granular_temperature(theta, phi, 1e-2, zero, zero, 0.0, 0.5 * gam * gam, 0.0, clo, g)
-    eq = float(kt.algebraic_temperature(0.02, 0.5 * gam * gam, 0.0, 0.0, clo.rho_s, clo.d, clo.restitution,
-                                        clo.phi_max, clo.gap_min))
+    theta, eq, clo, g = _uniform_shear(0.02, 0.0, 1e-2, 3000)
     lam = float(kt.mean_free_path(0.02, clo.d, clo.phi_max, clo.gap_min))
     f_k = g.h ** 2 / (g.h ** 2 + lam ** 2)
     assert 0.5 < f_k < 0.65

@@ -439,10 +439,11 @@ class ContinuumSolver:
         ``(D + S_iso) x^{n+1} = b + (S_iso - S) x^n``, ``x^n`` the deviation velocity of the old
         state and ``S_iso`` the component-wise operator ``-div(4/3 eta grad q)`` (compact face
         differences, harmonic face viscosities ``etax, etay``) plus the no-slip wall term
-        ``eta A_w/delta`` (the same for both components). The lagged part holds the cross-derivative terms and the difference of the tangential
-        coefficient (1) from 4/3 -- OpenFOAM's split of the viscous term (the component-wise
-        Laplacian implicit, ``div(eta dev2(grad(u)^T))`` explicit), with the implicit coefficient
-        raised from eta to 4/3 eta. A steady state is the coupled system's exactly. Stability:
+        ``eta A_w/delta`` (the same for both components). The lagged part holds the
+        cross-derivative terms and the difference of the tangential coefficient (1) from 4/3 --
+        OpenFOAM's split of the viscous term (the component-wise Laplacian implicit,
+        ``div(eta dev2(grad(u)^T))`` explicit), with the implicit coefficient raised from eta to
+        4/3 eta. A steady state is the coupled system's exactly. Stability:
         for any eta >= 0, ``2 eta D':D' <= 2 eta |grad u|^2 = 3/2 (4/3 eta |grad u|^2)``, so the
         eigenvalues of ``(D + S_iso)^{-1} (D + S)`` lie in (0, 3/2] and the lag's amplification
         in [-1/2, 1) (for constant eta its largest modulus is 1/4 at dt -> infinity). Only with
@@ -456,7 +457,10 @@ class ContinuumSolver:
         fr, fc, fv = op.poisson_matrix(self.index, g.ax, g.ay, (4.0 / 3.0) * etax, (4.0 / 3.0) * etay)
         wall = np.where(self._solid_noslip > 0, eta_t * g.wall_area / np.where(g.wall_dist > 0, g.wall_dist, 1.0),
                         0.0)[act]
-        iso = lambda q: coo_matvec(fr, fc, fv, q, n) + wall * q  # noqa: E731
+
+        def iso(q):
+            return coo_matvec(fr, fc, fv, q, n) + wall * q
+
         lagged = np.concatenate([iso(x_old[:n]), iso(x_old[n:])]) - coo_matvec(r, c, v, x_old, 2 * n)
         b = rhs + lagged
         M = self._stress_iso_solver.values(fv, diag + wall)
