@@ -335,24 +335,32 @@ def face_gradients(q, ax, ay, h):
 
 
 @njit(cache=True)
-def face_average(q, ax, ay):
-    """Arithmetic face means of a cell field (0 on closed faces)."""
-    ny, nx = q.shape
+def face_average_normal(qx, qy, ax, ay):
+    """Arithmetic means of ``qx`` on the x-faces and of ``qy`` on the y-faces (0 on closed faces):
+    e.g. the normal component of a cell vector on every face."""
+    ny, nx = qx.shape
     fx = np.zeros((ny, nx))
     fy = np.zeros((ny, nx))
     for j in range(ny):
         for i in range(nx):
             if ax[j, i] > 0.0:
-                fx[j, i] = 0.5 * (q[j, i] + q[j, (i - 1) % nx])
+                fx[j, i] = 0.5 * (qx[j, i] + qx[j, (i - 1) % nx])
             if ay[j, i] > 0.0:
-                fy[j, i] = 0.5 * (q[j, i] + q[(j - 1) % ny, i])
+                fy[j, i] = 0.5 * (qy[j, i] + qy[(j - 1) % ny, i])
     return fx, fy
 
 
 @njit(cache=True)
-def face_weighted_average(q, w, ax, ay):
-    """Face means of ``q`` weighted by ``w`` (e.g. a phase fraction), 0 on closed faces."""
-    ny, nx = q.shape
+def face_average(q, ax, ay):
+    """Arithmetic face means of a cell field (0 on closed faces)."""
+    return face_average_normal(q, q, ax, ay)
+
+
+@njit(cache=True)
+def face_weighted_average_normal(qx, qy, w, ax, ay):
+    """Means weighted by ``w`` (e.g. a phase fraction) of ``qx`` on the x-faces and of ``qy`` on the
+    y-faces, 0 on closed faces (the plain mean where both weights vanish)."""
+    ny, nx = qx.shape
     fx = np.zeros((ny, nx))
     fy = np.zeros((ny, nx))
     for j in range(ny):
@@ -360,12 +368,18 @@ def face_weighted_average(q, w, ax, ay):
             if ax[j, i] > 0.0:
                 il = (i - 1) % nx
                 s = w[j, i] + w[j, il]
-                fx[j, i] = (w[j, i] * q[j, i] + w[j, il] * q[j, il]) / s if s > 0 else 0.5 * (q[j, i] + q[j, il])
+                fx[j, i] = (w[j, i] * qx[j, i] + w[j, il] * qx[j, il]) / s if s > 0 else 0.5 * (qx[j, i] + qx[j, il])
             if ay[j, i] > 0.0:
                 jd = (j - 1) % ny
                 s = w[j, i] + w[jd, i]
-                fy[j, i] = (w[j, i] * q[j, i] + w[jd, i] * q[jd, i]) / s if s > 0 else 0.5 * (q[j, i] + q[jd, i])
+                fy[j, i] = (w[j, i] * qy[j, i] + w[jd, i] * qy[jd, i]) / s if s > 0 else 0.5 * (qy[j, i] + qy[jd, i])
     return fx, fy
+
+
+@njit(cache=True)
+def face_weighted_average(q, w, ax, ay):
+    """Face means of ``q`` weighted by ``w`` (e.g. a phase fraction), 0 on closed faces."""
+    return face_weighted_average_normal(q, q, w, ax, ay)
 
 
 @njit(cache=True)

@@ -654,31 +654,30 @@ class ContinuumSolver:
 
         out = {}
         cpress = {}
-        for d, (ph_s, ph_f, kk, kw, fs, ff, Fs_c, Ff_c, aper) in enumerate((
-            (phex, pfx, kx, kwx, fsx, ffx, Fsx, Ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, Fsy, Ffy, g.ay)
+        # the normal velocity component on every face, weighted by each phase's fraction; the
+        # normal component of the cells' face-force reconstruction
+        w_s, w_f = phie * self._interp_weight, phif * self._interp_weight
+        Us0_f = op.face_weighted_average_normal(us_star, vs_star, w_s, g.ax, g.ay)
+        Uf0_f = op.face_weighted_average_normal(uf_star, vf_star, w_f, g.ax, g.ay)
+        Fs_av = op.face_average_normal(Fsx, Fsy, g.ax, g.ay)
+        Ff_av = op.face_average_normal(Ffx, Ffy, g.ax, g.ay)
+        if o.face_memory > 0.0:
+            # carry the previous face-cell mismatch: U* += m (U^n - wavg(u^n)); m = 0 is the
+            # plain momentum interpolation, m -> 1 lets the face velocities keep their own history
+            mem_s = op.face_weighted_average_normal(s.us, s.vs, w_s, g.ax, g.ay)
+            mem_f = op.face_weighted_average_normal(s.uf, s.vf, w_f, g.ax, g.ay)
+            old_s, old_f = (s.usx, s.usy), (s.ufx, s.ufy)
+        for d, (ph_s, ph_f, kk, kw, fs, ff, aper) in enumerate((
+            (phex, pfx, kx, kwx, fsx, ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, g.ay)
         )):
             a_s, a_f, det = face_inverse(ph_s, ph_f, kk, kw)
-            ustar = us_star if d == 0 else vs_star
-            ufst = uf_star if d == 0 else vf_star
-            wsx, wsy = op.face_weighted_average(ustar, phie * self._interp_weight, g.ax, g.ay)
-            wfx, wfy = op.face_weighted_average(ufst, phif * self._interp_weight, g.ax, g.ay)
-            Fs_avx, Fs_avy = op.face_average(Fs_c, g.ax, g.ay)
-            Ff_avx, Ff_avy = op.face_average(Ff_c, g.ax, g.ay)
-            Us0 = wsx if d == 0 else wsy
-            Uf0 = wfx if d == 0 else wfy
-            dfs = fs - (Fs_avx if d == 0 else Fs_avy)
-            dff = ff - (Ff_avx if d == 0 else Ff_avy)
-            Us = Us0 + (a_f * dfs + kk * dff) / det
-            Uf = Uf0 + (kk * dfs + a_s * dff) / det
+            dfs = fs - Fs_av[d]
+            dff = ff - Ff_av[d]
+            Us = Us0_f[d] + (a_f * dfs + kk * dff) / det
+            Uf = Uf0_f[d] + (kk * dfs + a_s * dff) / det
             if o.face_memory > 0.0:
-                # carry the previous face-cell mismatch: U* += m (U^n - wavg(u^n)); m = 0 is the
-                # plain momentum interpolation, m -> 1 lets the face velocities keep their own history
-                un_s = s.us if d == 0 else s.vs
-                un_f = s.uf if d == 0 else s.vf
-                psx, psy = op.face_weighted_average(un_s, phie * self._interp_weight, g.ax, g.ay)
-                pfx_, pfy_ = op.face_weighted_average(un_f, phif * self._interp_weight, g.ax, g.ay)
-                Us = Us + o.face_memory * ((s.usx if d == 0 else s.usy) - (psx if d == 0 else psy))
-                Uf = Uf + o.face_memory * ((s.ufx if d == 0 else s.ufy) - (pfx_ if d == 0 else pfy_))
+                Us = Us + o.face_memory * (old_s[d] - mem_s[d])
+                Uf = Uf + o.face_memory * (old_f[d] - mem_f[d])
             ph_t = phx if d == 0 else phy  # the true phi multiplies grad p (and weights the flux)
             cs = (a_f * ph_t + kk * ph_f) / det
             cf = (kk * ph_t + a_s * ph_f) / det
