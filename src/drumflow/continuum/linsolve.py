@@ -3,7 +3,11 @@
 A step of :mod:`.solver` solves three systems on the active cells of a fixed grid:
 
 * the solid stress system (``2 n`` unknowns, nonsymmetric: the cross-derivative terms of the full
-  viscous tensor), whose pattern changes where the free surface moves;
+  viscous tensor), whose pattern changes where the free surface moves -- by default segregated
+  (``SolverOptions.segregated_stress``): u' and v' on one SPD face-Laplacian matrix, two right-hand
+  sides on one factorisation (:meth:`SymmetricPatternSolver.solve` with ``b`` of shape ``(n, 2)``),
+  the cross terms lagged; the coupled system (Johnson-Jackson wall, ``stress_solve = "coupled"``)
+  goes to :class:`NonsymmetricSolver`;
 * the pressure-increment Poisson equation and the implicit solid-pressure diffusion (``n``
   unknowns each, symmetric positive definite, one pattern for the whole run: every open face).
 
