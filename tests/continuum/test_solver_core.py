@@ -70,3 +70,27 @@ def test_options_and_refusals():
     odd = dataclasses.replace(kt, solid_stress=SolidStressSum((_Other(),)))
     with pytest.raises(ValueError, match="porosity_memory"):
         ContinuumSolver(strip_grid(1, 4, 0.01), odd, 2500.0, 1.2, 1.8e-5)
+
+
+def test_slivers_do_not_set_the_acoustic_step():
+    """A cut cell under ``acoustic_alpha_min`` (1 % of a cell) does not enter the acoustic limit
+    c dt/h: compressing one bed sliver to phi = 0.625 (c ~ 10^2 m/s under eq 11) leaves the step of a
+    still bed unchanged; with the threshold at 0 the sliver sets it (2 h / c). The default mesh,
+    l/R = 1/37.5, has 8 cut cells under 1 % in the lower half of the drum."""
+    g = drum_grid(0.075, 1 / 37.5)
+    S = _solver(g)
+    S.set_bed_at_rest(-0.02)
+    S.refresh()
+    dt0 = S.time_step()
+    sliver = g.active & (g.alpha < S.opt.acoustic_alpha_min) & (S.state.phi > 0.5)
+    assert sliver.any()
+    k = tuple(np.argwhere(sliver)[0])
+    phi = S.state.phi.copy()
+    phi[k] = 0.625
+    S.state.phi = phi
+    S.refresh()
+    c = S.wave_speed(S.state.phi, S.state.shear_rate)
+    assert c[k] > 10 * np.delete(c.ravel(), np.ravel_multi_index(k, c.shape)).max()
+    assert S.time_step() == pytest.approx(dt0, rel=1e-12)
+    S.opt.acoustic_alpha_min = 0.0
+    assert S.time_step() == pytest.approx(S.opt.acoustic_courant_implicit * g.h / c[k], rel=1e-6)
