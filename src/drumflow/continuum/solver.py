@@ -192,7 +192,12 @@ class ContinuumSolver:
         # diagonal of the fluid viscous operator mu_f (sum_f a + A_w/delta)/V [kg/(m^3 s)]
         gg = grid
         asum = gg.ax + np.roll(gg.ax, -1, axis=1) + gg.ay + np.roll(gg.ay, -1, axis=0)
-        wall = np.where(gg.wall_noslip > 0, gg.wall_area / np.where(gg.wall_dist > 0, gg.wall_dist, 1.0), 0.0)
+        wall_dist = np.where(gg.wall_dist > 0, gg.wall_dist, 1.0)
+        wall = np.where(gg.wall_noslip > 0, gg.wall_area / wall_dist, 0.0)
+        # the solids' no-slip wall area and distance on the unknowns: eta A_w / delta of the
+        # segregated stress solve
+        self._solid_wall_area = np.where(self._solid_noslip > 0, gg.wall_area, 0.0)[gg.active]
+        self._solid_wall_dist = wall_dist[gg.active]
         self._fluid_visc_diag = np.where(gg.active, self.mu_f * (asum + wall) / np.where(gg.active, gg.volume, 1.0), 0.0)
         self.set_hydrostatic_fluid_pressure()
         self.last_dt = 0.0
@@ -455,8 +460,7 @@ class ContinuumSolver:
         n = self.n
         x_old = np.concatenate([(s.us - self._srefx)[act], (s.vs - self._srefy)[act]])
         fr, fc, fv = op.poisson_matrix(self.index, g.ax, g.ay, (4.0 / 3.0) * etax, (4.0 / 3.0) * etay)
-        wall = np.where(self._solid_noslip > 0, eta_t * g.wall_area / np.where(g.wall_dist > 0, g.wall_dist, 1.0),
-                        0.0)[act]
+        wall = eta_t[act] * self._solid_wall_area / self._solid_wall_dist
 
         def iso(q):
             return coo_matvec(fr, fc, fv, q, n) + wall * q
