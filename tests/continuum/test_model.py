@@ -168,19 +168,37 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 
 def test_numerical_options_reach_the_solver():
-    """``stress_solve`` and ``acoustic_courant_implicit`` (default by closure: 3 with kinetic
-    theory, 2 with mu(I)) arrive in the solver's options; an out-of-range factor is refused."""
-    def options(**cont):
+    """``stress_solve``, ``acoustic_courant_implicit`` and ``max_time_step_s`` (defaults by closure:
+    4 and 1.5e-3 s with kinetic theory, 2 and 1e-3 s with mu(I)) arrive in the solver's options;
+    ``cut_cell_merge_alpha`` (default 0.01) in the grid's merged groups; out-of-range values are
+    refused."""
+    def setup(**cont):
         case = build_case({"model": {"kind": "continuum", "continuum": dict(STABLE, **cont)}})
-        return cm.build_solver(case, cm.settings_of(case)).solver.opt
+        return cm.build_solver(case, cm.settings_of(case))
 
-    assert options().acoustic_courant_implicit == 2.0 and options().segregated_stress
+    def options(**cont):
+        return setup(**cont).solver.opt
+
+    mu = options()
+    assert mu.acoustic_courant_implicit == 2.0 and mu.dt_max == 1e-3 and mu.segregated_stress
     kt = options(solid_stress="kinetic_theory")
-    assert kt.acoustic_courant_implicit == 3.0
-    set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled")
-    assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress
-    with pytest.raises(CaseError, match="model.continuum.acoustic_courant_implicit"):
-        build_case({"model": {"kind": "continuum", "continuum": {"acoustic_courant_implicit": 9}}})
+    assert kt.acoustic_courant_implicit == 4.0 and kt.dt_max == 1.5e-3
+    set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
+                   max_time_step_s=5e-4)
+    assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
+    for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5}):
+        with pytest.raises(CaseError, match=f"model.continuum.{next(iter(bad))}"):
+            build_case({"model": {"kind": "continuum", "continuum": bad}})
+
+    def merged(grid):  # cells whose solid fraction is their group master's
+        group = grid.group.ravel()
+        return (group >= 0) & (group != np.arange(group.size))
+
+    g = setup(cell_size_over_radius=1 / 37.5).grid  # 001's mesh has 20 cut cells below 1 %
+    alpha = g.alpha.ravel()
+    assert merged(g).sum() == 20
+    assert np.array_equal(merged(g), (alpha > 0) & (alpha < 0.01))
+    assert not merged(setup(cell_size_over_radius=1 / 37.5, cut_cell_merge_alpha=0.0).grid).any()
 
 
 def test_fill_height_and_steady_window():
@@ -208,3 +226,22 @@ def test_stop_at_steady_state(tmp_path):
     assert m["simulated_time_s"] == pytest.approx(m["steady_detected_at_s"] + 0.05)
     assert m["simulated_time_s"] < 0.5
     assert m["averaged_from_s"] == pytest.approx(m["steady_from_s"])
+
+
+def test_merged_wall_slivers_are_not_packed_at_the_kinetic_theory_step():
+    """The default drum (l/R = 1/37.5) with kinetic theory from rest at its default step (1.5e-3 s,
+    acoustic factor 4): with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over
+    the first 38 steps (the bed starts at 0.58); without the merging a sliver of alpha 5e-4 at the
+    rising wall is driven by its unbalanced face fluxes past phi = 0.6 (then 0.626, c ~ 2 km/s)."""
+    def max_phi_after(steps, merge):
+        case = build_case({"model": {"kind": "continuum", "continuum": {
+            "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "cut_cell_merge_alpha": merge,
+            "progress": False}}})
+        setup = cm.build_solver(case, cm.settings_of(case))
+        cm.initial_bed(setup.solver, case, "rest")
+        for _ in range(steps):
+            setup.solver.step()
+        return float(setup.solver.state.phi[setup.grid.active].max())
+
+    assert max_phi_after(38, 0.01) < 0.585
+    assert max_phi_after(38, 0.0) > 0.6

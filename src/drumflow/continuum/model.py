@@ -139,11 +139,19 @@ class Setup:
 
 
 def acoustic_courant_implicit(s) -> float:
-    """The settings' ``acoustic_courant_implicit``, else the closure's default: 3 with kinetic theory,
+    """The settings' ``acoustic_courant_implicit``, else the closure's default: 4 with kinetic theory,
     2 with mu(I) (measured on the default drum at l/R = 1/37.5, docs/models.md)."""
     if s.acoustic_courant_implicit is not None:
         return float(s.acoustic_courant_implicit)
-    return 3.0 if s.solid_stress == "kinetic_theory" else 2.0
+    return 4.0 if s.solid_stress == "kinetic_theory" else 2.0
+
+
+def max_time_step(s) -> float:
+    """The settings' ``max_time_step_s``, else the closure's default [s]: 1.5e-3 with kinetic
+    theory, 1e-3 with mu(I) (docs/models.md)."""
+    if s.max_time_step_s is not None:
+        return float(s.max_time_step_s)
+    return 1.5e-3 if s.solid_stress == "kinetic_theory" else 1e-3
 
 
 def build_solver(case, s: ContinuumSettings) -> Setup:
@@ -156,7 +164,7 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     R = case.drum.radius_m
     omega = case.operation.omega_rad_s
     g = case.operation.gravity_m_s2
-    grid = drum_grid(R, s.cell_size_over_radius)
+    grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=s.cut_cell_merge_alpha)
     # the end-wall friction closure needs the drum's axial length
     closures = build_closures(s, case.material, case.fluid, drum_length_m=case.drum.length_m)
     try:
@@ -165,7 +173,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  options=SolverOptions(courant=s.courant,
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
-                                                         acoustic_courant_implicit=acoustic_courant_implicit(s)))
+                                                         acoustic_courant_implicit=acoustic_courant_implicit(s),
+                                                         dt_max=max_time_step(s)))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))

@@ -120,6 +120,12 @@ class ContinuumSettings(BaseModel):
     cell_size_over_radius: float = Field(
         1.0 / 37.5, gt=0, le=0.5, description="mesh size l/R (001's converged mesh: 1/37.5)"
     )
+    cut_cell_merge_alpha: float = Field(
+        0.01, ge=0, lt=0.5,
+        description="cut cells below this volume fraction share the solid fraction of their widest neighbour "
+        "(cell merging of the phi advection; 0: none). Without it a wall sliver of 1e-3 of a cell is compressed "
+        "by its own unbalanced face fluxes; docs/models.md",
+    )
     solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
         "implicit",
         description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
@@ -134,8 +140,13 @@ class ContinuumSettings(BaseModel):
     acoustic_courant_implicit: float | None = Field(
         None, gt=0, le=8,
         description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
-        "linearisation); default 3 with kinetic_theory (its steps then reach 1e-3 s), 2 with mu_i (whose eq 11 is "
+        "linearisation); default 4 with kinetic_theory (its steps then reach 1.4e-3 s), 2 with mu_i (whose eq 11 is "
         "stiffer and more convex: at 3 its angle wanders); docs/models.md",
+    )
+    max_time_step_s: float | None = Field(
+        None, gt=0, le=0.01,
+        description="largest time step [s]; default 1.5e-3 with kinetic_theory, 1e-3 with mu_i (whose steps are "
+        "set by eq 11's waves far below either); docs/models.md",
     )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
