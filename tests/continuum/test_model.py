@@ -169,9 +169,9 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 def test_numerical_options_reach_the_solver():
     """``stress_solve``, ``acoustic_courant_implicit`` and ``max_time_step_s`` (defaults by closure:
-    4 and 1.5e-3 s with kinetic theory, 2 and 1e-3 s with mu(I)) arrive in the solver's options;
-    ``cut_cell_merge_alpha`` (default 0.01) in the grid's merged groups; out-of-range values are
-    refused."""
+    3 and 1.5e-3 s with kinetic theory, 2 and 1e-3 s with mu(I)) arrive in the solver's options;
+    ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
+    groups; out-of-range values are refused."""
     def setup(**cont):
         case = build_case({"model": {"kind": "continuum", "continuum": dict(STABLE, **cont)}})
         return cm.build_solver(case, cm.settings_of(case))
@@ -182,7 +182,7 @@ def test_numerical_options_reach_the_solver():
     mu = options()
     assert mu.acoustic_courant_implicit == 2.0 and mu.dt_max == 1e-3 and mu.segregated_stress
     kt = options(solid_stress="kinetic_theory")
-    assert kt.acoustic_courant_implicit == 4.0 and kt.dt_max == 1.5e-3
+    assert kt.acoustic_courant_implicit == 3.0 and kt.dt_max == 1.5e-3
     set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
                    max_time_step_s=5e-4)
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
@@ -194,11 +194,14 @@ def test_numerical_options_reach_the_solver():
         group = grid.group.ravel()
         return (group >= 0) & (group != np.arange(group.size))
 
-    g = setup(cell_size_over_radius=1 / 37.5).grid  # 001's mesh has 20 cut cells below 1 %
+    g = setup(cell_size_over_radius=1 / 37.5, solid_stress="kinetic_theory").grid  # 20 cut cells below 1 %
     alpha = g.alpha.ravel()
     assert merged(g).sum() == 20
     assert np.array_equal(merged(g), (alpha > 0) & (alpha < 0.01))
-    assert not merged(setup(cell_size_over_radius=1 / 37.5, cut_cell_merge_alpha=0.0).grid).any()
+    assert not merged(setup(cell_size_over_radius=1 / 37.5, solid_stress="kinetic_theory",
+                            cut_cell_merge_alpha=0.0).grid).any()
+    assert not merged(setup(cell_size_over_radius=1 / 37.5).grid).any()   # mu(I)
+    assert merged(setup(cell_size_over_radius=1 / 37.5, cut_cell_merge_alpha=0.01).grid).sum() == 20
 
 
 def test_fill_height_and_steady_window():
@@ -228,20 +231,25 @@ def test_stop_at_steady_state(tmp_path):
     assert m["averaged_from_s"] == pytest.approx(m["steady_from_s"])
 
 
-def test_merged_wall_slivers_are_not_packed_at_the_kinetic_theory_step():
-    """The default drum (l/R = 1/37.5) with kinetic theory from rest at its default step (1.5e-3 s,
-    acoustic factor 4): with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over
-    the first 38 steps (the bed starts at 0.58); without the merging a sliver of alpha 5e-4 at the
-    rising wall is driven by its unbalanced face fluxes past phi = 0.6 (then 0.626, c ~ 2 km/s)."""
-    def max_phi_after(steps, merge):
-        case = build_case({"model": {"kind": "continuum", "continuum": {
+def test_merged_wall_slivers_are_not_packed_at_20_rpm():
+    """The default drum (l/R = 1/37.5) at 20 rpm with kinetic theory from rest, at its default
+    step: with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 40
+    steps (the bed starts at 0.58) and no solids move faster than 0.3 m/s (the wall: 0.157 m/s);
+    without the merging a sliver of alpha 5e-4 at the rising wall is driven past phi = 0.6 by its
+    unbalanced face fluxes and its neighbours splash at over 1 m/s."""
+    def after(steps, merge):
+        case = build_case({"operation": {"speed_rpm": 20.0}, "model": {"kind": "continuum", "continuum": {
             "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "cut_cell_merge_alpha": merge,
             "progress": False}}})
         setup = cm.build_solver(case, cm.settings_of(case))
         cm.initial_bed(setup.solver, case, "rest")
+        phi_max = 0.0
         for _ in range(steps):
             setup.solver.step()
-        return float(setup.solver.state.phi[setup.grid.active].max())
+            phi_max = max(phi_max, float(setup.solver.state.phi[setup.grid.active].max()))
+        return phi_max, setup.solver.max_solid_speed()
 
-    assert max_phi_after(38, 0.01) < 0.585
-    assert max_phi_after(38, 0.0) > 0.6
+    phi_max, speed = after(40, 0.01)
+    assert phi_max < 0.585 and speed < 0.3
+    phi_max, speed = after(40, 0.0)
+    assert phi_max > 0.6 and speed > 1.0

@@ -139,18 +139,16 @@ def _arcs_in_box(x0, x1, y0, y1, radius):
     return arcs
 
 
-MERGE_ALPHA = 0.01  # default: cut cells below 1 % of a cell share their widest neighbour's phi
-
-
 def drum_grid(radius: float, cell_size_over_radius: float = 1.0 / 37.5, alpha_min: float = 1e-6,
-              merge_threshold: float = MERGE_ALPHA) -> Grid:
+              merge_threshold: float = 0.0) -> Grid:
     """Cut-cell grid of the disc ``x^2 + y^2 <= R^2`` (drum axis at the origin), square cells of side
     ``h ~ l R`` (adjusted so that ``2R/h`` is an integer), one closed ring of cells outside.
 
     ``merge_threshold``: cut cells below this volume fraction are merged with a neighbour for the
-    advection (:func:`merge_small_cells`). Default 1 %: the slivers. A sliver of 1e-3 of a cell has
-    faces of about 0.03 h: a few per cent imbalance of its face fluxes changes its phi by 0.02 a step
-    (its own Courant number is ~60 times the cell's), more than the implicit solid pressure takes
+    advection (:func:`merge_small_cells`). Default 0: none. The runner merges the slivers (1 %) with
+    kinetic theory: a sliver of 1e-3 of a cell has faces of about 0.03 h, so a few per cent
+    imbalance of its face fluxes changes its phi by 0.02 a step (its own Courant number is ~60 times
+    the cell's), more than the implicit solid pressure of a soft (kinetic + frictional) p_s takes
     back, and it is packed to phi_max. A larger threshold is not better: merged cells share one
     solid fraction, hence one solid pressure, which breaks the hydrostatic balance of a bed at rest
     across rows; the bounded flux limiter of :func:`.operators.bounded_update` keeps the cells above

@@ -139,11 +139,11 @@ class Setup:
 
 
 def acoustic_courant_implicit(s) -> float:
-    """The settings' ``acoustic_courant_implicit``, else the closure's default: 4 with kinetic theory,
+    """The settings' ``acoustic_courant_implicit``, else the closure's default: 3 with kinetic theory,
     2 with mu(I) (measured on the default drum at l/R = 1/37.5, docs/models.md)."""
     if s.acoustic_courant_implicit is not None:
         return float(s.acoustic_courant_implicit)
-    return 4.0 if s.solid_stress == "kinetic_theory" else 2.0
+    return 3.0 if s.solid_stress == "kinetic_theory" else 2.0
 
 
 def max_time_step(s) -> float:
@@ -152,6 +152,14 @@ def max_time_step(s) -> float:
     if s.max_time_step_s is not None:
         return float(s.max_time_step_s)
     return 1.5e-3 if s.solid_stress == "kinetic_theory" else 1e-3
+
+
+def cut_cell_merge_alpha(s) -> float:
+    """The settings' ``cut_cell_merge_alpha``, else the closure's default: 0.01 with kinetic theory
+    (the wall slivers), 0 with mu(I) (docs/models.md, the grid's "Cell merging of the slivers")."""
+    if s.cut_cell_merge_alpha is not None:
+        return float(s.cut_cell_merge_alpha)
+    return 0.01 if s.solid_stress == "kinetic_theory" else 0.0
 
 
 def build_solver(case, s: ContinuumSettings) -> Setup:
@@ -164,7 +172,7 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     R = case.drum.radius_m
     omega = case.operation.omega_rad_s
     g = case.operation.gravity_m_s2
-    grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=s.cut_cell_merge_alpha)
+    grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=cut_cell_merge_alpha(s))
     # the end-wall friction closure needs the drum's axial length
     closures = build_closures(s, case.material, case.fluid, drum_length_m=case.drum.length_m)
     try:

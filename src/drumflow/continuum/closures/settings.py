@@ -120,11 +120,12 @@ class ContinuumSettings(BaseModel):
     cell_size_over_radius: float = Field(
         1.0 / 37.5, gt=0, le=0.5, description="mesh size l/R (001's converged mesh: 1/37.5)"
     )
-    cut_cell_merge_alpha: float = Field(
-        0.01, ge=0, lt=0.5,
+    cut_cell_merge_alpha: float | None = Field(
+        None, ge=0, lt=0.5,
         description="cut cells below this volume fraction share the solid fraction of their widest neighbour "
-        "(cell merging of the phi advection; 0: none). Without it a wall sliver of 1e-3 of a cell is compressed "
-        "by its own unbalanced face fluxes; docs/models.md",
+        "(cell merging of the phi advection; 0: none); default 0.01 with kinetic_theory (whose soft pressure "
+        "lets its own unbalanced face fluxes pack a wall sliver), 0 with mu_i (eq 11 holds the slivers; merged, "
+        "its 20 rpm bed at l/R 1/20 no longer settles); docs/models.md",
     )
     solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
         "implicit",
@@ -140,8 +141,9 @@ class ContinuumSettings(BaseModel):
     acoustic_courant_implicit: float | None = Field(
         None, gt=0, le=8,
         description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
-        "linearisation); default 4 with kinetic_theory (its steps then reach 1.4e-3 s), 2 with mu_i (whose eq 11 is "
-        "stiffer and more convex: at 3 its angle wanders); docs/models.md",
+        "linearisation); default 3 with kinetic_theory (4 keeps the default drum's angle at 1.35x fewer steps but "
+        "changes 004's by 4 deg), 2 with mu_i (whose eq 11 is stiffer and more convex: at 3 its angle wanders); "
+        "docs/models.md",
     )
     max_time_step_s: float | None = Field(
         None, gt=0, le=0.01,
