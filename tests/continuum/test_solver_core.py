@@ -94,3 +94,23 @@ def test_slivers_do_not_set_the_acoustic_step():
     assert S.time_step() == pytest.approx(dt0, rel=1e-12)
     S.opt.acoustic_alpha_min = 0.0
     assert S.time_step() == pytest.approx(S.opt.acoustic_courant_implicit * g.h / c[k], rel=1e-6)
+
+
+def test_solids_in_the_wall_cells_do_not_move_into_the_wall():
+    """A dilute suspension (phi = 0.003, no solid pressure or stress) in a still drum falls under
+    gravity; the wall faces carry no flux, and the solids' cell velocity of every cut cell at the
+    wall has no component into the wall, ``u_s.n <= 0`` with ``n`` the drum's radial direction
+    through the wall point (perfectly inelastic normal impact; the wall has no normal velocity),
+    while the solids away from the wall fall at g t to within the drag."""
+    g = drum_grid(0.075, 1 / 10)
+    S = _solver(g)
+    S.state.phi = np.where(g.active, 0.003, 0.0)
+    S.refresh()
+    for _ in range(40):
+        S.step()
+    s, wall = S.state, g.active & (g.wall_area > 0)
+    r = np.hypot(g.wall_x, g.wall_y)
+    into = np.where(wall, (s.us * g.wall_x + s.vs * g.wall_y) / np.where(wall, r, 1.0), 0.0)
+    assert into[wall].max() <= 1e-12
+    inner = g.active & ~wall & (s.phi > 1e-3)
+    assert -s.vs[inner].mean() > 0.5 * 9.81 * s.time

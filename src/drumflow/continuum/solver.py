@@ -184,6 +184,16 @@ class ContinuumSolver:
         # cut cells below slave_alpha: velocity reconstructed from their faces after each step, and
         # (almost) no weight in the momentum interpolation of face velocities
         self._slaved = grid.active & (grid.alpha < self.opt.slave_alpha)
+        # the cut cells at the wall, (j, i), and their wall normal for the solids' no-penetration:
+        # the drum's exact radial normal at the wall point (omega x r is normal to it, so a rigid
+        # rotation has no normal velocity there), a strip's flat-wall normal
+        self._wall_cells = np.nonzero(grid.active & (grid.wall_area > 0))
+        if grid.kind == "drum":
+            wx, wy = grid.wall_x[self._wall_cells], grid.wall_y[self._wall_cells]
+            r = np.hypot(wx, wy)
+            self._wall_normal = (wx / r, wy / r)
+        else:
+            self._wall_normal = (grid.wall_nx[self._wall_cells], grid.wall_ny[self._wall_cells])
         self._interp_weight = np.where(self._slaved, 1e-9, 1.0)
         # cut cells below source_merge_alpha read the granular-temperature sources (div u, D':D')
         # as the volume mean over them and their widest neighbour (a sliver's own face divergence
@@ -739,12 +749,34 @@ class ContinuumSolver:
         if o.implicit_solid_pressure:
             phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
         s.phi = phi_adv
+        self._stop_solids_at_the_wall()
         if self._kt is not None and self._kt.temperature == "transport":
             self._advance_temperature(dt, phi, np.where(act, K - k_res, 0.0))
         s.time += dt
         s.steps += 1
         self.last_dt = dt
         return dt
+
+    def _stop_solids_at_the_wall(self) -> None:
+        """No penetration of the solids' cell velocity in the cut cells at the drum wall: the
+        component of ``u_s`` along the wall's outward normal ``n``, where positive (into the wall),
+        is removed -- a perfectly inelastic normal impact, the wall taking that momentum. The wall
+        has no normal velocity (a circle turning about its axis, or a strip's resting wall). ``n``
+        is the drum's radial direction through the cell's wall point, not the cut chord's normal:
+        ``omega x r`` is exactly tangential to it, so a bed turning with the drum (or one at rest)
+        is left as it is.
+        The wall faces carry no flux, so nothing else stops it: in a nearly empty wall cell (no solid
+        pressure, no stress) the solids' cell velocity otherwise gathers gravity, reaching 2-3.5 m/s
+        into the wall at the toe of a 20 rpm cascade (mu(I), l/R = 1/20) while no solids move. The
+        bulk does not notice (angles unchanged to 0.01 deg, docs/models.md)."""
+        s = self.state
+        k = self._wall_cells
+        if k[0].size == 0:
+            return
+        nx_, ny_ = self._wall_normal
+        vn = np.maximum(s.us[k] * nx_ + s.vs[k] * ny_, 0.0)
+        s.us[k] -= vn * nx_
+        s.vs[k] -= vn * ny_
 
     def _implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy):
         """Linearised backward-Euler solid pressure: the solid flux answers the NEW pressure
