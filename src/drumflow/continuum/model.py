@@ -138,28 +138,23 @@ class Setup:
     speed_limit: float
 
 
-def acoustic_courant_implicit(s) -> float:
-    """The settings' ``acoustic_courant_implicit``, else the closure's default: 3 with kinetic theory,
-    2 with mu(I) (measured on the default drum at l/R = 1/37.5, docs/models.md)."""
-    if s.acoustic_courant_implicit is not None:
-        return float(s.acoustic_courant_implicit)
-    return 3.0 if s.solid_stress == "kinetic_theory" else 2.0
+#: numerical settings whose default depends on the closure: name -> (kinetic theory, mu(I)), each
+#: measured on the default drum and 004's (docs/models.md, "Implicit solid pressure" and the grid's
+#: "Cell merging of the slivers")
+CLOSURE_DEFAULTS = {
+    "acoustic_courant_implicit": (3.0, 2.0),  # c dt/h of the solid-pressure waves, implicit coupling
+    "max_time_step_s": (1.5e-3, 1e-3),        # dt_max [s]
+    "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
+}
 
 
-def max_time_step(s) -> float:
-    """The settings' ``max_time_step_s``, else the closure's default [s]: 1.5e-3 with kinetic
-    theory, 1e-3 with mu(I) (docs/models.md)."""
-    if s.max_time_step_s is not None:
-        return float(s.max_time_step_s)
-    return 1.5e-3 if s.solid_stress == "kinetic_theory" else 1e-3
-
-
-def cut_cell_merge_alpha(s) -> float:
-    """The settings' ``cut_cell_merge_alpha``, else the closure's default: 0.01 with kinetic theory
-    (the wall slivers), 0 with mu(I) (docs/models.md, the grid's "Cell merging of the slivers")."""
-    if s.cut_cell_merge_alpha is not None:
-        return float(s.cut_cell_merge_alpha)
-    return 0.01 if s.solid_stress == "kinetic_theory" else 0.0
+def numerical_setting(s, name: str) -> float:
+    """The settings' value of ``name``, else its closure default (:data:`CLOSURE_DEFAULTS`)."""
+    value = getattr(s, name)
+    if value is not None:
+        return float(value)
+    kinetic_theory, mu_i = CLOSURE_DEFAULTS[name]
+    return kinetic_theory if s.solid_stress == "kinetic_theory" else mu_i
 
 
 def build_solver(case, s: ContinuumSettings) -> Setup:
@@ -172,7 +167,7 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     R = case.drum.radius_m
     omega = case.operation.omega_rad_s
     g = case.operation.gravity_m_s2
-    grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=cut_cell_merge_alpha(s))
+    grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=numerical_setting(s, "cut_cell_merge_alpha"))
     # the end-wall friction closure needs the drum's axial length
     closures = build_closures(s, case.material, case.fluid, drum_length_m=case.drum.length_m)
     try:
@@ -181,8 +176,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  options=SolverOptions(courant=s.courant,
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
-                                                         acoustic_courant_implicit=acoustic_courant_implicit(s),
-                                                         dt_max=max_time_step(s)))
+                                                         acoustic_courant_implicit=numerical_setting(s, "acoustic_courant_implicit"),
+                                                         dt_max=numerical_setting(s, "max_time_step_s")))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))

@@ -767,8 +767,8 @@ class ContinuumSolver:
         is left as it is.
         The wall faces carry no flux, so nothing else stops it: in a nearly empty wall cell (no solid
         pressure, no stress) the solids' cell velocity otherwise gathers gravity, reaching 2-3.5 m/s
-        into the wall at the toe of a 20 rpm cascade (mu(I), l/R = 1/20) while no solids move. The
-        bulk does not notice (angles unchanged to 0.01 deg, docs/models.md)."""
+        into the wall at the toe of a 20 rpm cascade (mu(I), l/R = 1/20) though it carries no flux.
+        The bulk does not notice (angles unchanged to 0.01 deg, docs/models.md)."""
         s = self.state
         k = self._wall_cells
         if k[0].size == 0:
