@@ -169,7 +169,7 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 def test_numerical_options_reach_the_solver():
     """``stress_solve``, ``acoustic_courant_implicit`` and ``max_time_step_s`` (defaults by closure:
-    3 and 1.5e-3 s with kinetic theory, 2 and 1e-3 s with mu(I)) arrive in the solver's options;
+    3 and 1.5e-3 s with kinetic theory, 3 and 1e-3 s with mu(I)) arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
     groups; out-of-range values are refused."""
     def setup(**cont):
@@ -180,7 +180,7 @@ def test_numerical_options_reach_the_solver():
         return setup(**cont).solver.opt
 
     mu = options()
-    assert mu.acoustic_courant_implicit == 2.0 and mu.dt_max == 1e-3 and mu.segregated_stress
+    assert mu.acoustic_courant_implicit == 3.0 and mu.dt_max == 1e-3 and mu.segregated_stress
     kt = options(solid_stress="kinetic_theory")
     assert kt.acoustic_courant_implicit == 3.0 and kt.dt_max == 1.5e-3
     set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",

@@ -142,7 +142,7 @@ class Setup:
 #: measured on the default drum and 004's (docs/models.md, "Implicit solid pressure" and the grid's
 #: "Cell merging of the slivers")
 CLOSURE_DEFAULTS = {
-    "acoustic_courant_implicit": (3.0, 2.0),  # c dt/h of the solid-pressure waves, implicit coupling
+    "acoustic_courant_implicit": (3.0, 3.0),  # c dt/h of the solid-pressure waves, implicit coupling
     "max_time_step_s": (1.5e-3, 1e-3),        # dt_max [s]
     "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
 }

@@ -141,8 +141,8 @@ class ContinuumSettings(BaseModel):
     acoustic_courant_implicit: float | None = Field(
         None, gt=0, le=8,
         description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
-        "linearisation); default 3 with kinetic_theory (4 keeps the default drum's angle at 1.35x fewer steps but "
-        "changes 004's by 4 deg), 2 with mu_i (whose eq 11 is stiffer and more convex: at 3 its angle wanders); "
+        "linearisation); default 3 (with kinetic_theory 4 keeps the default drum's angle at 1.35x fewer steps but "
+        "changes 004's by 4 deg; mu_i ran at 2 until its wall cells' solids stopped falling into the wall); "
         "docs/models.md",
     )
     max_time_step_s: float | None = Field(
