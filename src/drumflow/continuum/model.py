@@ -139,10 +139,9 @@ class Setup:
 
 
 #: numerical settings whose default depends on the closure: name -> (kinetic theory, mu(I)), each
-#: measured on the default drum and 004's (docs/models.md, "Implicit solid pressure" and the grid's
+#: measured on the default drum and 004's (docs/models.md, "Coupling and time step" and the grid's
 #: "Cell merging of the slivers")
 CLOSURE_DEFAULTS = {
-    "acoustic_courant_implicit": (3.0, 3.0),  # c dt/h of the solid-pressure waves, implicit coupling
     "max_time_step_s": (1.5e-3, 1e-3),        # dt_max [s]
     "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
 }
@@ -176,7 +175,7 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  options=SolverOptions(courant=s.courant,
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
-                                                         acoustic_courant_implicit=numerical_setting(s, "acoustic_courant_implicit"),
+                                                         acoustic_courant_implicit=s.acoustic_courant_implicit,
                                                          dt_max=numerical_setting(s, "max_time_step_s")))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None

@@ -138,10 +138,10 @@ class ContinuumSettings(BaseModel):
         "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
         "Johnson-Jackson wall always uses the coupled one",
     )
-    acoustic_courant_implicit: float | None = Field(
-        None, gt=0, le=8,
+    acoustic_courant_implicit: float = Field(
+        3.0, gt=0, le=8,
         description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
-        "linearisation); default 3 (with kinetic_theory 4 keeps the default drum's angle at 1.35x fewer steps but "
+        "linearisation); 3 for either closure (with kinetic_theory 4 keeps the default drum's angle at 1.35x fewer steps but "
         "changes 004's by 4 deg; mu_i ran at 2 until its wall cells' solids stopped falling into the wall); "
         "docs/models.md",
     )
