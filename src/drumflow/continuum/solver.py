@@ -792,7 +792,10 @@ class ContinuumSolver:
         s, g = self.state, self.grid
         act = g.active
         h = g.h
-        stiff = np.where(act, self.pressure_stiffness(phi, s.shear_rate), 0.0)
+        # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
+        # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
+        # nonzero shear-induced stiffness that would otherwise couple the whole drum)
+        stiff = np.where(act & (phi > self.opt.phi_cfl), self.pressure_stiffness(phi, s.shear_rate), 0.0)
         sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
         sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
         Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
