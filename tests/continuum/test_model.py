@@ -204,6 +204,24 @@ def test_numerical_options_reach_the_solver():
     assert merged(setup(cell_size_over_radius=1 / 37.5, cut_cell_merge_alpha=0.01).grid).sum() == 20
 
 
+def test_implicit_solid_pressure_factorises_only_the_bed():
+    """The default mu(I) closure (eq 11 + shear-induced pressure) gives the phantom solids in the
+    air (phi ~ 1e-10) a small nonzero stiffness; the implicit solid-pressure system couples only
+    cells above phi_cfl, so its factorised tiles cover the bed (a quarter fill: about a third of
+    the drum's cells) and not the whole drum."""
+    case = build_case({"model": {"kind": "continuum",
+                                 "continuum": {"cell_size_over_radius": 1 / 20, "progress": False}}})
+    setup = cm.build_solver(case, cm.settings_of(case))
+    solver = setup.solver
+    cm.initial_bed(solver, case, "rigid")
+    for _ in range(30):
+        solver.step()
+    sizes = [entry[0].size for entry in solver._solid_pressure_solver._cache.values()]
+    bed = int((setup.grid.active & (solver.state.phi > solver.opt.phi_cfl)).sum())
+    assert sizes and max(sizes) < 0.6 * setup.grid.n_active, (sizes, setup.grid.n_active)
+    assert max(sizes) >= bed
+
+
 def test_fill_height_and_steady_window():
     R = 0.075
     assert cm.segment_surface_height(R, 0.5) == pytest.approx(0.0, abs=1e-12)
