@@ -168,8 +168,9 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 
 def test_numerical_options_reach_the_solver():
-    """``stress_solve``, ``acoustic_courant_implicit`` and ``max_time_step_s`` (defaults by closure:
-    3 and 1.5e-3 s with kinetic theory, 3 and 1e-3 s with mu(I)) arrive in the solver's options;
+    """``stress_solve``, ``acoustic_courant_implicit`` (default 4), ``max_time_step_s`` and
+    ``implicit_pressure_iterations`` (defaults by closure: 1.5e-3 s and 2 with kinetic theory,
+    1e-3 s and 1 with mu(I)) arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
     groups; out-of-range values are refused."""
     def setup(**cont):
@@ -180,13 +181,16 @@ def test_numerical_options_reach_the_solver():
         return setup(**cont).solver.opt
 
     mu = options()
-    assert mu.acoustic_courant_implicit == 3.0 and mu.dt_max == 1e-3 and mu.segregated_stress
+    assert mu.acoustic_courant_implicit == 4.0 and mu.dt_max == 1e-3 and mu.segregated_stress
+    assert mu.implicit_pressure_iterations == 1
     kt = options(solid_stress="kinetic_theory")
-    assert kt.acoustic_courant_implicit == 3.0 and kt.dt_max == 1.5e-3
+    assert kt.acoustic_courant_implicit == 4.0 and kt.dt_max == 1.5e-3 and kt.implicit_pressure_iterations == 2
     set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
-                   max_time_step_s=5e-4)
+                   max_time_step_s=5e-4, implicit_pressure_iterations=3)
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
-    for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5}):
+    assert set_.implicit_pressure_iterations == 3
+    for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5},
+                {"implicit_pressure_iterations": 0}):
         with pytest.raises(CaseError, match=f"model.continuum.{next(iter(bad))}"):
             build_case({"model": {"kind": "continuum", "continuum": bad}})
 
@@ -251,23 +255,25 @@ def test_stop_at_steady_state(tmp_path):
 
 def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     """The default drum (l/R = 1/37.5) at 20 rpm with kinetic theory from rest, at its default
-    step: with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 40
+    step: with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 60
     steps (the bed starts at 0.58) and no solids move faster than 0.3 m/s (the wall: 0.157 m/s);
     without the merging a sliver of alpha 5e-4 at the rising wall is driven past phi = 0.6 by its
-    unbalanced face fluxes and its neighbours splash at over 1 m/s."""
+    unbalanced face fluxes and its neighbours splash at over 1 m/s (11 m/s at step 60 with the
+    acoustic factor 4)."""
     def after(steps, merge):
         case = build_case({"operation": {"speed_rpm": 20.0}, "model": {"kind": "continuum", "continuum": {
             "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "cut_cell_merge_alpha": merge,
             "progress": False}}})
         setup = cm.build_solver(case, cm.settings_of(case))
         cm.initial_bed(setup.solver, case, "rest")
-        phi_max = 0.0
+        phi_max = speed = 0.0
         for _ in range(steps):
             setup.solver.step()
             phi_max = max(phi_max, float(setup.solver.state.phi[setup.grid.active].max()))
-        return phi_max, setup.solver.max_solid_speed()
+            speed = max(speed, setup.solver.max_solid_speed())
+        return phi_max, speed
 
-    phi_max, speed = after(40, 0.01)
-    assert phi_max < 0.585 and speed < 0.3
-    phi_max, speed = after(40, 0.0)
+    phi_max, speed = after(60, 0.01)
+    assert phi_max < 0.585 and speed < 0.3, (phi_max, speed)
+    phi_max, speed = after(60, 0.0)
     assert phi_max > 0.6 and speed > 1.0

@@ -114,3 +114,39 @@ def test_solids_in_the_wall_cells_do_not_move_into_the_wall():
     assert into[wall].max() <= 1e-12
     inner = g.active & ~wall & (s.phi > 1e-3)
     assert -s.vs[inner].mean() > 0.5 * 9.81 * s.time
+
+
+def test_picard_iterations_of_the_implicit_pressure_converge_and_conserve_mass():
+    """The implicit solid pressure solved again on the secant stiffness of its last increment
+    (``implicit_pressure_iterations``) converges: in a loose bed falling onto the floor at 5 cm/s,
+    taken at c dt/h = 5, the 5th and 6th iterates agree far closer than the 1st and the 6th; every iterate
+    conserves the solid volume of the explicit update to round-off (measured: the iterates approach
+    the 6th by 4e-3, 7e-4, 9e-5, 1.4e-5, 1.7e-6 in phi)."""
+    S = _solver(strip_grid(1, 12, 0.002))
+    S.set_bed_at_rest(0.016)
+    bed = S.state.phi > 0
+    S.state.phi = np.where(bed, S.state.phi - 0.004, 0.0)   # looser than the bed's weight holds
+    S.state.vs = np.where(bed, -0.05, 0.0)                   # and falling onto the floor
+    S.state.usy = np.where(bed & (S.grid.ay > 0), -0.05, 0.0)
+    S.refresh()
+    dt = 5.0 * S.grid.h / float(S.wave_speed(S.state.phi, S.state.shear_rate)[bed].max())
+    seen = {}
+    original = S._implicit_pressure_correction
+
+    def capture(*args):
+        seen["args"], seen["state"] = args, S.state.copy()
+        return original(*args)
+
+    S._implicit_pressure_correction = capture
+    S.step(dt)
+    V = S.grid.volume
+    phi_adv = seen["args"][1]
+    result = {}
+    for k in (1, 5, 6):
+        S.state = seen["state"].copy()
+        S.opt.implicit_pressure_iterations = k
+        result[k] = original(*seen["args"])
+        assert float((V * result[k]).sum()) == pytest.approx(float((V * phi_adv).sum()), rel=1e-12)
+    d16 = np.abs(result[1] - result[6]).max()
+    d56 = np.abs(result[5] - result[6]).max()
+    assert d16 > 1e-4 and d56 < 1e-2 * d16, (d16, d56)

@@ -144,6 +144,7 @@ class Setup:
 CLOSURE_DEFAULTS = {
     "max_time_step_s": (1.5e-3, 1e-3),        # dt_max [s]
     "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
+    "implicit_pressure_iterations": (2, 1),   # Picard solves of the implicit solid pressure
 }
 
 
@@ -176,6 +177,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
                                                          acoustic_courant_implicit=s.acoustic_courant_implicit,
+                                                         implicit_pressure_iterations=int(
+                                                             numerical_setting(s, "implicit_pressure_iterations")),
                                                          dt_max=numerical_setting(s, "max_time_step_s")))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None

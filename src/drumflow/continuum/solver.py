@@ -107,6 +107,7 @@ class SolverOptions:
     shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
+    implicit_pressure_iterations: int = 1  # solves of the implicit pressure: 1 linearised, more Picard (secant stiffness)
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
@@ -506,15 +507,19 @@ class ContinuumSolver:
         if last is not None and all(x is y for x, y in zip(key, last[0])):
             return last[1]
         eps = 1e-7
-        raw = self._raw_pressure  # the closure's pressure of the last _stress, if of this state
-        if raw is not None and all(x is y for x, y in zip(key, raw[0])):
-            p0 = raw[1]
-        else:
-            p0 = self.pressure_of(phi, gamma)
+        p0 = self._state_pressure(phi, gamma)
         p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), gamma)
         stiff = np.maximum(p1 - p0, 0.0) / eps
         self._stiffness_cache = (key, stiff)
         return stiff
+
+    def _state_pressure(self, phi, gamma) -> np.ndarray:
+        """The closure's pressure at ``phi``, ``gamma`` and the state's Theta: the one of the last
+        :meth:`_stress` if it was of these arrays, else evaluated."""
+        raw = self._raw_pressure
+        if raw is not None and all(x is y for x, y in zip((phi, gamma, self.state.theta), raw[0])):
+            return raw[1]
+        return self.pressure_of(phi, gamma)
 
     def wave_speed(self, phi, gamma) -> np.ndarray:
         """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s]."""
@@ -788,25 +793,42 @@ class ContinuumSolver:
         stiffness, e.g. across the free surface). Conservative (rows of ``L_D`` sum to 0) and
         unconditionally stable: no acoustic time-step limit (OpenFOAM's implicit phase pressure).
         The solid face and cell velocities get the matching correction, and the fluid the opposite
-        volume flux, so the mixture flux stays divergence free."""
+        volume flux, so the mixture flux stays divergence free.
+        ``implicit_pressure_iterations > 1``: Picard iterations on the nonlinear backward Euler, the
+        stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
+        last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
+        in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
+        at ``c dt/h`` of 5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
+        slump, the second solve does not (docs/models.md)."""
         s, g = self.state, self.grid
         act = g.active
         h = g.h
         # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
         # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
         # nonzero shear-induced stiffness that would otherwise couple the whole drum)
-        stiff = np.where(act & (phi > self.opt.phi_cfl), self.pressure_stiffness(phi, s.shear_rate), 0.0)
-        sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
-        sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
-        Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
-        Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
-        if not (Dx.any() or Dy.any()):
-            return phi_adv
+        live = act & (phi > self.opt.phi_cfl)
+        stiff = np.where(live, self.pressure_stiffness(phi, s.shear_rate), 0.0)
         V = np.where(act, g.volume, 1.0)
-        _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-        A = self._solid_pressure_solver.values(v * dt, V[act])
         incr = np.zeros(g.shape)
-        incr[act] = self._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
+        for it in range(max(1, self.opt.implicit_pressure_iterations)):
+            if it > 0:
+                # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
+                # under-predicts a compression's pressure), the tangent one where it is tiny
+                p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), s.shear_rate)
+                p0 = self._state_pressure(phi, s.shear_rate)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    sec = np.maximum((p1 - p0) / incr, 0.0)
+                stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)
+            sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
+            sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
+            Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
+            Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
+            if not (Dx.any() or Dy.any()):
+                return phi_adv
+            _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
+            A = self._solid_pressure_solver.values(v * dt, V[act])
+            incr = np.zeros(g.shape)
+            incr[act] = self._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
         # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
         gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
         dUx = -cpx * sx * gx

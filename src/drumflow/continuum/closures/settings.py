@@ -139,10 +139,16 @@ class ContinuumSettings(BaseModel):
         "Johnson-Jackson wall always uses the coupled one",
     )
     acoustic_courant_implicit: float = Field(
-        3.0, gt=0, le=8,
-        description="largest c dt/h of the solid-pressure waves with the implicit coupling (the range of its "
-        "linearisation); 3 for either closure (with kinetic_theory 4 keeps the default drum's angle at 1.35x fewer steps but "
-        "changes 004's by 4 deg; mu_i ran at 2 until its wall cells' solids stopped falling into the wall); "
+        4.0, gt=0, le=8,
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling; 4 for either closure "
+        "(kinetic_theory with 2 implicit_pressure_iterations: linearised, 004's drum dilates and slumps from rest; "
+        "mu_i at 5 loses 0.5-1.8 deg at 20 rpm); docs/models.md",
+    )
+    implicit_pressure_iterations: int | None = Field(
+        None, ge=1, le=5,
+        description="solves of the implicit solid pressure a step: 1 the linearised one, more Picard iterations on the "
+        "secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression); "
+        "default 2 with kinetic_theory, 1 with mu_i (the same angles with 2 at acoustic_courant_implicit 4); "
         "docs/models.md",
     )
     max_time_step_s: float | None = Field(
