@@ -159,3 +159,19 @@ def test_coo_matvec_sums_duplicate_triplets():
     vals, x = rng.normal(size=400), rng.normal(size=30)
     ref = sp.coo_matrix((vals, (rows, cols)), shape=(30, 30)).tocsr() @ x
     np.testing.assert_allclose(linsolve.coo_matvec(rows, cols, vals, x, 30), ref, rtol=1e-12, atol=1e-12)
+
+
+def test_scattered_values_equal_bincount_to_the_last_bit():
+    """``SymmetricPatternSolver.values`` (a Numba scatter) sums in the order of ``np.bincount`` over
+    the upper triplets followed by the diagonal, so the data array is bit-identical to it; a
+    scalar diagonal broadcasts."""
+    g, index = _grid_and_index()
+    n = int(g.active.sum())
+    rng = np.random.default_rng(3)
+    r, c, v = op.poisson_matrix(index, g.ax, g.ay, rng.uniform(0, 1, g.shape), rng.uniform(0, 1, g.shape))
+    solver = linsolve.SymmetricPatternSolver(r, c, n)
+    diag = rng.uniform(0.1, 1.0, n)
+    upper = r <= c
+    ref = np.bincount(solver._slot, weights=np.concatenate([v[upper], diag]), minlength=solver.nnz)
+    assert np.array_equal(solver.values(v, diag), ref)
+    assert np.array_equal(solver.values(v, 0.5), solver.values(v, np.full(n, 0.5)))

@@ -86,6 +86,7 @@ class SymmetricPatternSolver:
         rows = np.asarray(rows, np.int64)
         cols = np.asarray(cols, np.int64)
         self._upper = rows <= cols
+        self._upper_idx = np.nonzero(self._upper)[0]   # the triplets kept, in their order
         r = np.concatenate([rows[self._upper], np.arange(self.n)])
         c = np.concatenate([cols[self._upper], np.arange(self.n)])
         key = c * self.n + r                          # column-major: CSC order
@@ -102,9 +103,16 @@ class SymmetricPatternSolver:
 
     def values(self, vals: np.ndarray, diagonal: np.ndarray | float = 0.0) -> np.ndarray:
         """The upper-triangle CSC data of the triplet values ``vals`` plus ``diagonal``."""
-        w = np.concatenate([np.asarray(vals, dtype=float)[self._upper],
-                            np.broadcast_to(np.asarray(diagonal, dtype=float), (self.n,))])
-        return np.bincount(self._slot, weights=w, minlength=self.nnz)
+        return self.values_at(vals, self._upper_idx, diagonal)
+
+    def values_at(self, vals: np.ndarray, source: np.ndarray, diagonal: np.ndarray | float = 0.0) -> np.ndarray:
+        """:meth:`values` of the triplet values ``vals[source]``, ``source`` the positions in ``vals``
+        of this pattern's upper-triangle triplets in their order (``_upper_idx`` when ``vals`` are
+        this pattern's own triplets; a subset's positions in a larger array otherwise)."""
+        diag = np.asarray(diagonal, dtype=float)
+        if diag.ndim == 0:
+            diag = np.full(self.n, float(diag))
+        return scatter_upper(self._slot, source, np.asarray(vals, dtype=float), diag, self.nnz)
 
     def diagonal_slots(self) -> np.ndarray:
         """Positions of the diagonal entries in the data array."""
@@ -196,13 +204,12 @@ class TiledSubsetSolver:
     def solve(self, data, b: np.ndarray) -> np.ndarray:
         vals, diag = data
         b = np.asarray(b, dtype=float)
-        nz = vals[self._off] != 0.0
-        dsum = diag + np.bincount(self.rows[self._on], weights=vals[self._on], minlength=self.n)
+        dsum, tiles, coupled = tile_pattern(self.rows, self._on, self._off, self._off_row, self._off_col,
+                                            np.asarray(vals, dtype=float), np.ascontiguousarray(diag, dtype=float),
+                                            self._shape[0], self._shape[1])
         x = b / (dsum[:, None] if b.ndim == 2 else dsum)
-        if not nz.any():
+        if not coupled:
             return x
-        tiles = np.zeros(self._shape, dtype=bool)
-        tiles[self._off_row[nz], self._off_col[nz]] = True
         key = tiles.tobytes()
         entry = self._cache.pop(key, None)
         if entry is None:
@@ -210,14 +217,15 @@ class TiledSubsetSolver:
             local = np.full(self.n, -1, dtype=np.int64)
             members = np.nonzero(inside)[0]
             local[members] = np.arange(members.size)
-            sel = inside[self.rows] & inside[self.cols]
-            entry = (members, sel, SymmetricPatternSolver(local[self.rows[sel]], local[self.cols[sel]], members.size))
+            sel = np.nonzero(inside[self.rows] & inside[self.cols])[0]
+            sub = SymmetricPatternSolver(local[self.rows[sel]], local[self.cols[sel]], members.size)
+            entry = (members, sel[sub._upper_idx], sub)   # positions in vals of sub's upper triplets
             self.rebuilds += 1
             if len(self._cache) >= self.cache_size:
                 self._cache.pop(next(iter(self._cache)))   # the least recently used
         self._cache[key] = entry
-        members, sel, sub = entry
-        x[members] = sub.solve(sub.values(vals[sel], diag[members]), b[members])
+        members, source, sub = entry
+        x[members] = sub.solve(sub.values_at(vals, source, diag[members]), b[members])
         return x
 
 
@@ -273,6 +281,41 @@ class NonsymmetricSolver:
             lu = spla.splu(A, permc_spec="NATURAL", diag_pivot_thresh=self.diag_pivot_thresh)
             x[order] = lu.solve(b[order])
         return x
+
+
+@njit(cache=True)
+def scatter_upper(slot, source, vals, diag, nnz):
+    """The data array of :class:`SymmetricPatternSolver`: ``vals[source[k]]`` summed into
+    ``slot[k]``, then ``diag[i]`` into ``slot[len(source) + i]`` (the order of ``np.bincount`` over
+    the concatenated weights, so the sums are the same to the last bit)."""
+    out = np.zeros(nnz)
+    m = source.size
+    for k in range(m):
+        out[slot[k]] += vals[source[k]]
+    for i in range(diag.size):
+        out[slot[m + i]] += diag[i]
+    return out
+
+
+@njit(cache=True)
+def tile_pattern(rows, on, off, off_row, off_col, vals, diag, tiles_y, tiles_x):
+    """For :class:`TiledSubsetSolver`: the row sums ``diag + sum of the diagonal triplets`` (in
+    triplet order), the tiles holding a nonzero off-diagonal triplet, and whether there is one."""
+    n = diag.size
+    acc = np.zeros(n)
+    for k in range(on.size):
+        t = on[k]
+        acc[rows[t]] += vals[t]
+    dsum = np.empty(n)
+    for i in range(n):
+        dsum[i] = diag[i] + acc[i]
+    tiles = np.zeros((tiles_y, tiles_x), dtype=np.bool_)
+    coupled = False
+    for k in range(off.size):
+        if vals[off[k]] != 0.0:
+            tiles[off_row[k], off_col[k]] = True
+            coupled = True
+    return dsum, tiles, coupled
 
 
 @njit(cache=True)
