@@ -283,8 +283,23 @@ def gradient(q, ax, ay, alpha, h, wall_area, wall_nx, wall_ny, wall_value, weigh
 def face_to_cell(fx, fy, ax, ay, alpha):
     """Cell vector from face-normal values: ``x`` component the aperture-weighted mean of the two
     x-faces, ``y`` of the two y-faces (0 where both are closed): :func:`face_to_cell_mass_weighted`
-    with uniform weights (its factors are then exactly 1)."""
-    return face_to_cell_mass_weighted(fx, fy, ax, ay, alpha, np.ones(fx.shape))
+    with uniform weights (its factors are then exactly 1; the same numbers, without them)."""
+    ny, nx = fx.shape
+    cxv = np.zeros((ny, nx))
+    cyv = np.zeros((ny, nx))
+    for j in range(ny):
+        jp = j + 1 if j + 1 < ny else 0
+        for i in range(nx):
+            if alpha[j, i] <= 0.0:
+                continue
+            ip = i + 1 if i + 1 < nx else 0
+            s = ax[j, i] + ax[j, ip]
+            if s > 0.0:
+                cxv[j, i] = (ax[j, i] * fx[j, i] + ax[j, ip] * fx[j, ip]) / s
+            s = ay[j, i] + ay[jp, i]
+            if s > 0.0:
+                cyv[j, i] = (ay[j, i] * fy[j, i] + ay[jp, i] * fy[jp, i]) / s
+    return cxv, cyv
 
 
 @njit(cache=True)
