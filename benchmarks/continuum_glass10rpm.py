@@ -5,14 +5,16 @@ continuum model on 001's converged mesh l/R = 1/37.5 (77 x 77 cells, 4,553 activ
 the model's default closures: mu(I) (001 eqs 11-14, eq 11 + shear-induced pressure, Coulomb
 end-wall friction, Gidaspow drag), then kinetic theory + Schaeffer friction (``--closures``).
 
-The bed starts at rest with the wall turning (``--start rest``) or turning as a solid body
-(``--start rolling``); ``--warmup`` steps absorb the JIT compilation and the first transient, then
-the same ``--steps`` steps are timed from the same state with ``numba.set_num_threads(1)`` and with
-all threads. Wall seconds per simulated second = wall time / simulated time of the timed steps.
+The bed starts at rest with the wall turning (``--start rest``), turning as a solid body
+(``--start rolling``), or at rest and run untimed for ``--settle`` simulated seconds (default 1.5 s)
+into its steady rolling (``--start steady``: the state the issue's target names); ``--warmup`` steps
+absorb the JIT compilation and the first transient, then the same ``--steps`` steps are timed from
+the same state with ``numba.set_num_threads(1)`` and with all threads. Wall seconds per simulated second = wall time / simulated time of the timed steps.
 Prints the processor, the thread counts, the cells and the mean time step, and ends with one JSON
 line per closure.
 
     /work/venv/bin/python benchmarks/continuum_glass10rpm.py [--steps 200] [--quick] [--closures mu_i kinetic_theory]
+        [--start rest|rolling|steady] [--settle 1.5]
 
 Reference: OpenFOAM v1912 twoPhaseEulerFoam (kinetic theory + Johnson-Jackson-Schaeffer, Gidaspow)
 runs this drum at about 57 wall s per simulated s on 4,423 Cartesian cells of 2 mm, one core of the
@@ -74,6 +76,14 @@ def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
         return None
     solver, grid = setup.solver, setup.grid
     fill, _ = initial_bed(solver, case, "rigid" if args.start == "rolling" else "rest")
+    if args.start == "steady":
+        import numba as _numba
+        _numba.set_num_threads(1)
+        t0 = time.perf_counter()
+        while solver.state.time < args.settle:
+            solver.step()
+        print(f"settled: {solver.state.time:.3g} s simulated from rest in {time.perf_counter() - t0:.3g} s wall "
+              f"({solver.state.steps} steps)")
     if solid_stress == "mu_i":
         closure = f"mu_i/{s.pressure_model}/end_walls={s.end_walls}/drag={s.drag}"
     else:
@@ -107,12 +117,16 @@ def main(argv=None) -> int:
     p.add_argument("--warmup", type=int, default=20, help="untimed steps first (default 20)")
     p.add_argument("--quick", action="store_true", help="l/R = 1/10, 20 steps, 5 warm-up steps (a smoke test)")
     p.add_argument("--closures", nargs="+", choices=("mu_i", "kinetic_theory"), default=["mu_i", "kinetic_theory"])
-    p.add_argument("--start", choices=("rest", "rolling"), default="rest",
-                   help="bed at rest with the wall turning, or turning with the drum as a solid body")
+    p.add_argument("--start", choices=("rest", "rolling", "steady"), default="rest",
+                   help="bed at rest with the wall turning, turning with the drum as a solid body, or at rest "
+                        "and run --settle simulated seconds into its steady rolling first")
+    p.add_argument("--settle", type=float, default=1.5,
+                   help="with --start steady: untimed simulated seconds from rest (default 1.5)")
     args = p.parse_args(argv)
     lr = 1.0 / 37.5
     if args.quick:
         lr, args.steps, args.warmup = 0.1, min(args.steps, 20), min(args.warmup, 5)
+        args.settle = min(args.settle, 0.05)
 
     import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
     import numba
