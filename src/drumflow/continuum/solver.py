@@ -798,7 +798,7 @@ class ContinuumSolver:
         stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
         last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
         in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
-        at ``c dt/h`` of 5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
+        at ``c dt/h`` of 4-5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
         slump, the second solve does not (docs/models.md)."""
         s, g = self.state, self.grid
         act = g.active
@@ -810,12 +810,13 @@ class ContinuumSolver:
         stiff = np.where(live, self.pressure_stiffness(phi, s.shear_rate), 0.0)
         V = np.where(act, g.volume, 1.0)
         incr = np.zeros(g.shape)
-        for it in range(max(1, self.opt.implicit_pressure_iterations)):
+        solves = max(1, self.opt.implicit_pressure_iterations)
+        p0 = self._state_pressure(phi, s.shear_rate) if solves > 1 else None
+        for it in range(solves):
             if it > 0:
                 # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
                 # under-predicts a compression's pressure), the tangent one where it is tiny
                 p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), s.shear_rate)
-                p0 = self._state_pressure(phi, s.shear_rate)
                 with np.errstate(divide="ignore", invalid="ignore"):
                     sec = np.maximum((p1 - p0) / incr, 0.0)
                 stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)

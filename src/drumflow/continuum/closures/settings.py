@@ -141,8 +141,8 @@ class ContinuumSettings(BaseModel):
     acoustic_courant_implicit: float = Field(
         4.0, gt=0, le=8,
         description="largest c dt/h of the solid-pressure waves with the implicit coupling; 4 for either closure "
-        "(kinetic_theory with 2 implicit_pressure_iterations: linearised, 004's drum dilates and slumps from rest; "
-        "mu_i at 5 loses 0.5-1.8 deg at 20 rpm); docs/models.md",
+        "(kinetic_theory needs its 2 implicit_pressure_iterations there: linearised, 004's drum dilates and slumps "
+        "from rest; mu_i at 5 loses 0.5-1.8 deg at 20 rpm); docs/models.md",
     )
     implicit_pressure_iterations: int | None = Field(
         None, ge=1, le=5,
