@@ -148,11 +148,11 @@ CLOSURE_DEFAULTS = {
 }
 
 
-def numerical_setting(s, name: str) -> float:
+def numerical_setting(s, name: str):
     """The settings' value of ``name``, else its closure default (:data:`CLOSURE_DEFAULTS`)."""
     value = getattr(s, name)
     if value is not None:
-        return float(value)
+        return value
     kinetic_theory, mu_i = CLOSURE_DEFAULTS[name]
     return kinetic_theory if s.solid_stress == "kinetic_theory" else mu_i
 
@@ -177,8 +177,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
                                                          acoustic_courant_implicit=s.acoustic_courant_implicit,
-                                                         implicit_pressure_iterations=int(
-                                                             numerical_setting(s, "implicit_pressure_iterations")),
+                                                         implicit_pressure_iterations=numerical_setting(
+                                                             s, "implicit_pressure_iterations"),
                                                          dt_max=numerical_setting(s, "max_time_step_s")))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
