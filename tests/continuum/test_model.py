@@ -93,10 +93,11 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
     case = _case(tmp_path, "broken")
     original = ContinuumSolver.step
     calls = {"n": 0}
+    halfway = full_run.metrics["steps"] // 2
 
     def interrupting(self, dt=None, **kw):
         calls["n"] += 1
-        if calls["n"] == 150:
+        if calls["n"] == halfway:
             raise KeyboardInterrupt
         return original(self, dt, **kw)
 
@@ -105,7 +106,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
         api.run(case)
     monkeypatch.setattr(ContinuumSolver, "step", original)
     arrays, meta = _checkpoint(tmp_path / "broken" / "checkpoints" / "checkpoint.npz")
-    assert int(arrays["steps"]) == 149 and 0.05 < float(arrays["time"]) < 0.2
+    assert int(arrays["steps"]) == halfway - 1 and 0.05 < float(arrays["time"]) < 0.2
     assert "interrupted" in (tmp_path / "broken" / "log.txt").read_text()
 
     from drumflow.cli import with_resume   # what `drumflow run --resume` does
@@ -168,9 +169,10 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 
 def test_numerical_options_reach_the_solver():
-    """``stress_solve``, ``acoustic_courant_implicit`` (default 4), ``max_time_step_s`` and
-    ``implicit_pressure_iterations`` (defaults by closure: 1.5e-3 s and 2 with kinetic theory,
-    1e-3 s and 1 with mu(I)) arrive in the solver's options;
+    """``stress_solve``, ``acoustic_courant_implicit``, ``max_time_step_s``,
+    ``implicit_pressure_iterations`` and ``shear_pressure_relaxation_time_s`` (defaults by closure:
+    4, 1.5e-3 s, 2 and none with kinetic theory; 8, 2e-3 s, 1 and sqrt(d/g)/4 with mu(I)'s
+    eq11_shear, none with its eq11) arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
     groups; out-of-range values are refused."""
     def setup(**cont):
@@ -181,16 +183,22 @@ def test_numerical_options_reach_the_solver():
         return setup(**cont).solver.opt
 
     mu = options()
-    assert mu.acoustic_courant_implicit == 4.0 and mu.dt_max == 1e-3 and mu.segregated_stress
+    assert mu.acoustic_courant_implicit == 8.0 and mu.dt_max == 2e-3 and mu.segregated_stress
     assert mu.implicit_pressure_iterations == 1
+    assert mu.pressure_rate_relaxation_time == 0.0   # STABLE's eq11 reads no shear rate
+    shear = options(pressure_model="eq11_shear")
+    assert shear.pressure_rate_relaxation_time == pytest.approx(0.25 * math.sqrt(2e-3 / 9.80665), rel=1e-12)
+    assert options(pressure_model="eq11_shear",
+                   shear_pressure_relaxation_time_s=0.01).pressure_rate_relaxation_time == 0.01
     kt = options(solid_stress="kinetic_theory")
     assert kt.acoustic_courant_implicit == 4.0 and kt.dt_max == 1.5e-3 and kt.implicit_pressure_iterations == 2
+    assert kt.pressure_rate_relaxation_time == 0.0
     set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
                    max_time_step_s=5e-4, implicit_pressure_iterations=3)
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
     assert set_.implicit_pressure_iterations == 3
     for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5},
-                {"implicit_pressure_iterations": 0}):
+                {"implicit_pressure_iterations": 0}, {"shear_pressure_relaxation_time_s": -1e-3}):
         with pytest.raises(CaseError, match=f"model.continuum.{next(iter(bad))}"):
             build_case({"model": {"kind": "continuum", "continuum": bad}})
 

@@ -150,3 +150,31 @@ def test_picard_iterations_of_the_implicit_pressure_converge_and_conserve_mass()
     d16 = np.abs(result[1] - result[6]).max()
     d56 = np.abs(result[5] - result[6]).max()
     assert d16 > 1e-4 and d56 < 1e-2 * d16, (d16, d56)
+
+
+def test_the_pressure_reads_the_shear_rate_relaxed_over_its_time():
+    """``pressure_rate_relaxation_time = tau``: mu(I)'s shear-induced pressure (eq11_shear) reads
+    ``gamma_p``, relaxed towards the shear rate by backward Euler, ``gamma_p <- (gamma_p + w
+    gamma_dot)/(1 + w)`` with ``w = dt/tau``: after k steps of a constant shear rate
+    ``gamma_p = gamma_dot (1 - (1 + w)^-k)`` (analytic), and ``p_s = p(phi, gamma_p)``; the viscosity
+    keeps the shear rate itself. tau = 0: the pressure reads the shear rate of the step."""
+    tau, dt = 4e-3, 1e-3
+    S = _solver(strip_grid(1, 12, 0.002), options=SolverOptions(pressure_rate_relaxation_time=tau))
+    S.set_bed_at_rest(0.016)
+    bed = S.state.phi > 0
+    gamma = np.where(bed, 20.0, 0.0)
+    S.state.shear_rate = gamma
+    w = dt / tau
+    for _ in range(3):
+        S._relax_pressure_shear_rate(dt)
+    expected = gamma * (1.0 - (1.0 + w) ** -3)
+    assert np.allclose(S.state.shear_rate_pressure, expected, rtol=1e-13, atol=0)
+    # refresh: the pressure at the relaxed shear rate, the viscosity at the shear rate of the velocities
+    S.refresh()
+    g_p = S.state.shear_rate_pressure
+    assert np.allclose(S.state.p_s[bed], S.pressure_of(S.state.phi, g_p)[bed], rtol=1e-13)
+    assert not np.allclose(S.state.p_s[bed], S.pressure_of(S.state.phi, np.full_like(g_p, 20.0))[bed])
+    plain = _solver(strip_grid(1, 12, 0.002))
+    plain.state.shear_rate = gamma
+    plain._relax_pressure_shear_rate(dt)
+    assert np.all(plain.state.shear_rate_pressure == 0.0)  # off: nothing relaxed, nothing read

@@ -4,7 +4,9 @@ Cell fields ``(ny, nx)`` float64: ``phi`` solid fraction, ``us, vs`` solid and `
 velocity [m/s], ``p`` shared fluid pressure [Pa] (hydrostatic part included), ``p_s`` solid
 pressure [Pa] (per unit mixture area, the one definition of docs/models.md), ``eta`` solid shear
 viscosity [Pa s], ``shear_rate`` ``sqrt(2 D':D')`` [1/s] of the solids, ``theta`` the granular
-temperature Theta [m^2/s^2] (kinetic theory; zeros otherwise). Face fields (layout of
+temperature Theta [m^2/s^2] (kinetic theory; zeros otherwise), ``shear_rate_pressure`` the shear
+rate a rate-dependent solid pressure reads (``shear_rate`` relaxed over a short time; zeros until
+the first step). Face fields (layout of
 :mod:`.operators`): ``usx, usy`` solid and ``ufx, ufy`` fluid normal velocities, which carry the
 fluxes. ``phi_f = 1 - phi`` is never stored.
 """
@@ -32,12 +34,15 @@ class Fields:
     ufx: np.ndarray
     ufy: np.ndarray
     theta: np.ndarray = None  # granular temperature [m^2/s^2]; None -> zeros of phi's shape
+    shear_rate_pressure: np.ndarray = None  # [1/s]; None -> zeros of phi's shape
     time: float = 0.0
     steps: int = 0
 
     def __post_init__(self) -> None:
         if self.theta is None:
             self.theta = np.zeros(np.shape(self.phi))
+        if self.shear_rate_pressure is None:
+            self.shear_rate_pressure = np.zeros(np.shape(self.phi))
 
     @classmethod
     def zeros(cls, shape) -> "Fields":

@@ -142,7 +142,8 @@ class Setup:
 #: measured on the default drum and 004's (docs/models.md, "Coupling and time step" and the grid's
 #: "Cell merging of the slivers")
 CLOSURE_DEFAULTS = {
-    "max_time_step_s": (1.5e-3, 1e-3),        # dt_max [s]
+    "max_time_step_s": (1.5e-3, 2e-3),        # dt_max [s]
+    "acoustic_courant_implicit": (4.0, 8.0),  # c dt/h of the implicit solid pressure
     "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
     "implicit_pressure_iterations": (2, 1),   # Picard solves of the implicit solid pressure
 }
@@ -155,6 +156,17 @@ def numerical_setting(s, name: str):
         return value
     kinetic_theory, mu_i = CLOSURE_DEFAULTS[name]
     return kinetic_theory if s.solid_stress == "kinetic_theory" else mu_i
+
+
+def shear_pressure_relaxation_time(s, case) -> float:
+    """The relaxation time [s] of the shear rate that mu(I)'s shear-induced pressure reads: the
+    setting, else ``sqrt(d/g)/4`` with ``pressure_model = "eq11_shear"``; 0 (none) for a pressure
+    that does not read the shear rate."""
+    if s.solid_stress != "mu_i" or s.pressure_model != "eq11_shear":
+        return 0.0
+    if s.shear_pressure_relaxation_time_s is not None:
+        return float(s.shear_pressure_relaxation_time_s)
+    return 0.25 * math.sqrt(case.material.particle_diameter_m / case.operation.gravity_m_s2)
 
 
 def build_solver(case, s: ContinuumSettings) -> Setup:
@@ -176,7 +188,10 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  options=SolverOptions(courant=s.courant,
                                                          implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
                                                          segregated_stress=s.stress_solve == "segregated",
-                                                         acoustic_courant_implicit=s.acoustic_courant_implicit,
+                                                         acoustic_courant_implicit=numerical_setting(
+                                                             s, "acoustic_courant_implicit"),
+                                                         pressure_rate_relaxation_time=shear_pressure_relaxation_time(
+                                                             s, case),
                                                          implicit_pressure_iterations=numerical_setting(
                                                              s, "implicit_pressure_iterations"),
                                                          dt_max=numerical_setting(s, "max_time_step_s")))
@@ -301,6 +316,10 @@ def read_checkpoint(path: Path, solver) -> dict:
         if f.name == "theta" and "theta" not in arrays:
             # a checkpoint written before the granular temperature was a field: Theta = 0
             st.theta = np.zeros(st.phi.shape)
+            continue
+        if f.name == "shear_rate_pressure" and f.name not in arrays:
+            # written before the relaxed shear rate: the pressure's shear rate is the shear rate
+            st.shear_rate_pressure = arrays["shear_rate"].copy()
             continue
         a = arrays[f.name]
         if a.shape != st.phi.shape:

@@ -73,6 +73,7 @@ motion (a bed at rest is exactly stress-free); the fluid keeps its no-slip wall.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -111,6 +112,7 @@ class SolverOptions:
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
+    pressure_rate_relaxation_time: float = 0.0  # [s] a rate-dependent p_s reads the shear rate relaxed over this (0: as is)
 
 
 class ContinuumSolver:
@@ -321,8 +323,28 @@ class ContinuumSolver:
         gamma = self._shear_rate(self.state.us, self.state.vs)
         if self._algebraic:
             self.state.theta = self._algebraic_temperature(gamma)
-        ps, eta = self._stress(self.state.phi, gamma)
+        relaxed = self.state.shear_rate_pressure if self.opt.pressure_rate_relaxation_time > 0 else None
+        ps, eta = self._stress(self.state.phi, gamma, relaxed)
         self.state.shear_rate, self.state.p_s, self.state.eta = gamma, ps, eta
+
+    def pressure_shear_rate(self) -> np.ndarray:
+        """The shear rate the solid pressure reads: the state's relaxed one
+        (``pressure_rate_relaxation_time > 0``, :meth:`_relax_pressure_shear_rate`), else the
+        shear rate."""
+        s = self.state
+        return s.shear_rate_pressure if self.opt.pressure_rate_relaxation_time > 0 else s.shear_rate
+
+    def _relax_pressure_shear_rate(self, dt: float) -> None:
+        """``d gamma_p/dt = (gamma_dot - gamma_p)/tau`` over the step, backward Euler with the
+        step's shear rate: ``gamma_p <- (gamma_p + (dt/tau) gamma_dot)/(1 + dt/tau)``. The same
+        steady state; a shear-rate change at the grid scale and step rate reaches the pressure
+        damped by ``(dt/tau)/(2 + dt/tau)`` (docs/models.md, "Relaxed shear rate of the pressure")."""
+        tau = self.opt.pressure_rate_relaxation_time
+        if tau <= 0:
+            return
+        s = self.state
+        w = dt / tau
+        s.shear_rate_pressure = (s.shear_rate_pressure + w * s.shear_rate) / (1.0 + w)
 
     # ------------------------------------------------------------------------------------------
     # pieces of a step
@@ -342,12 +364,18 @@ class ContinuumSolver:
             gam = np.minimum(gam, self.shear_rate_cap)
         return gam
 
-    def _stress(self, phi, gamma):
+    def _stress(self, phi, gamma, gamma_p=None):
+        """(p_s, eta) at ``phi`` and the shear rate ``gamma``, the pressure at the shear rate
+        ``gamma_p`` (default ``gamma``)."""
+        gamma_p = gamma if gamma_p is None else gamma_p
+        st = self.solid_state(phi, gamma)
+        if gamma_p is not gamma:
+            st = dataclasses.replace(st, pressure_shear_rate=gamma_p)
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             # I = gamma d / sqrt(p/rho) divides by a vanishing pressure in empty cells (-> mu_d)
-            res = self.stress.evaluate(self.solid_state(phi, gamma))
+            res = self.stress.evaluate(st)
         # kept for pressure_stiffness (evaluate's pressure is pressure_of's, the same arithmetic)
-        self._raw_pressure = ((phi, gamma, self.state.theta), np.asarray(res.pressure, dtype=float))
+        self._raw_pressure = ((phi, gamma_p, self.state.theta), np.asarray(res.pressure, dtype=float))
         act = self.grid.active
         return np.where(act, res.pressure, 0.0), np.where(act, np.nan_to_num(res.viscosity, posinf=1e300), 0.0)
 
@@ -537,7 +565,7 @@ class ContinuumSolver:
                    float(np.abs(s.usy)[(g.ay > 0) & (phy_up > o.phi_cfl)].max(initial=0.0)))
         uf_f = max(float(np.abs(s.ufx)[g.ax > 0].max(initial=0.0)), float(np.abs(s.ufy)[g.ay > 0].max(initial=0.0)))
         umax = max(us_f, uf_f)
-        c = self.wave_speed(s.phi, s.shear_rate)
+        c = self.wave_speed(s.phi, self.pressure_shear_rate())
         cmax = float(c[solid & (g.alpha >= o.acoustic_alpha_min)].max(initial=0.0))
         # a rate-dependent solid pressure (eq11_shear: p ~ gamma_dot^2) acts as an explicit bulk
         # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta);
@@ -755,6 +783,7 @@ class ContinuumSolver:
             phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
         s.phi = phi_adv
         self._stop_solids_at_the_wall()
+        self._relax_pressure_shear_rate(dt)
         if self._kt is not None and self._kt.temperature == "transport":
             self._advance_temperature(dt, phi, np.where(act, K - k_res, 0.0))
         s.time += dt
@@ -807,16 +836,17 @@ class ContinuumSolver:
         # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
         # nonzero shear-induced stiffness that would otherwise couple the whole drum)
         live = act & (phi > self.opt.phi_cfl)
-        stiff = np.where(live, self.pressure_stiffness(phi, s.shear_rate), 0.0)
+        gamma_p = self.pressure_shear_rate()
+        stiff = np.where(live, self.pressure_stiffness(phi, gamma_p), 0.0)
         V = np.where(act, g.volume, 1.0)
         incr = np.zeros(g.shape)
         solves = max(1, self.opt.implicit_pressure_iterations)
-        p0 = self._state_pressure(phi, s.shear_rate) if solves > 1 else None
+        p0 = self._state_pressure(phi, gamma_p) if solves > 1 else None
         for it in range(solves):
             if it > 0:
                 # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
                 # under-predicts a compression's pressure), the tangent one where it is tiny
-                p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), s.shear_rate)
+                p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), gamma_p)
                 with np.errstate(divide="ignore", invalid="ignore"):
                     sec = np.maximum((p1 - p0) / incr, 0.0)
                 stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)

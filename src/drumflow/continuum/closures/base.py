@@ -36,13 +36,20 @@ class SolidState:
 
     phi: solid fraction [-]; shear_rate: ``gamma_dot = sqrt(2 D':D')`` [1/s]
     (:func:`.kinematics.shear_rate`); div_u: ``div u_s`` [1/s]; granular_temperature: Theta
-    [m^2/s^2] or ``None`` when no closure carries it.
+    [m^2/s^2] or ``None`` when no closure carries it; pressure_shear_rate: the shear rate a
+    rate-dependent solid pressure reads (the solver's relaxed one), ``None``: ``shear_rate``.
     """
 
     phi: np.ndarray
     shear_rate: np.ndarray
     div_u: np.ndarray | float = 0.0
     granular_temperature: np.ndarray | None = None
+    pressure_shear_rate: np.ndarray | None = None
+
+    @property
+    def shear_rate_of_pressure(self) -> np.ndarray:
+        """The shear rate of a rate-dependent pressure: ``pressure_shear_rate``, else ``shear_rate``."""
+        return self.shear_rate if self.pressure_shear_rate is None else self.pressure_shear_rate
 
     @property
     def strain_sq(self) -> np.ndarray:

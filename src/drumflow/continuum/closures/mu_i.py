@@ -223,7 +223,7 @@ class MuIStress(SolidStressClosure):
         )
         if self.pressure_model == "eq11_shear":
             p = p + shear_induced_pressure(
-                state.phi, state.shear_rate, self.d, self.rho_s, self.phi_c, self.b, self.gap_min_shear
+                state.phi, state.shear_rate_of_pressure, self.d, self.rho_s, self.phi_c, self.b, self.gap_min_shear
             )
         return np.asarray(p, dtype=float)
 

@@ -66,6 +66,13 @@ class ContinuumSettings(BaseModel):
     shear_rate_reg_per_s: float = Field(
         1e-3, ge=0, le=10, description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) [1/s]"
     )
+    shear_pressure_relaxation_time_s: float | None = Field(
+        None, ge=0, le=1,
+        description="time [s] over which eq11_shear's shear-induced pressure follows the shear rate "
+        "(d gamma_p/dt = (gamma_dot - gamma_p)/tau; the same steady state); default sqrt(d/g)/4 (3.6 ms for 2 mm "
+        "beads); 0: the shear rate of the step, which oscillates step to step in the packed bed from "
+        "acoustic_courant_implicit 5 on (docs/models.md)",
+    )
     viscosity_max_pa_s: float | None = Field(
         None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"
     )
@@ -138,11 +145,12 @@ class ContinuumSettings(BaseModel):
         "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
         "Johnson-Jackson wall always uses the coupled one",
     )
-    acoustic_courant_implicit: float = Field(
-        4.0, gt=0, le=8,
-        description="largest c dt/h of the solid-pressure waves with the implicit coupling; 4 for either closure "
-        "(kinetic_theory needs its 2 implicit_pressure_iterations there: linearised, 004's drum dilates and slumps "
-        "from rest; mu_i at 5 loses 0.5-1.8 deg at 20 rpm); docs/models.md",
+    acoustic_courant_implicit: float | None = Field(
+        None, gt=0, le=8,
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling; default 4 with "
+        "kinetic_theory (which needs its 2 implicit_pressure_iterations there: linearised, 004's drum dilates and "
+        "slumps from rest; at 6 it slumps either way), 8 with mu_i (at 001's mesh the same angles as at 4, within "
+        "0.02 deg, with the relaxed shear rate of its shear-induced pressure); docs/models.md",
     )
     implicit_pressure_iterations: int | None = Field(
         None, ge=1, le=5,
@@ -153,8 +161,9 @@ class ContinuumSettings(BaseModel):
     )
     max_time_step_s: float | None = Field(
         None, gt=0, le=0.01,
-        description="largest time step [s]; default 1.5e-3 with kinetic_theory, 1e-3 with mu_i (whose steps are "
-        "set by eq 11's waves far below either); docs/models.md",
+        description="largest time step [s]; default 1.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh its "
+        "steps are set by eq 11's waves below that, 1.6-1.7e-3 s; the coarse default case steps at 2e-3, 0.15 deg "
+        "below its angle at 1e-3); docs/models.md",
     )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
