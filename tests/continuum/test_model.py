@@ -127,6 +127,25 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
     assert "resumed from" in (tmp_path / "broken" / "log.txt").read_text()
 
 
+def test_a_checkpoint_without_the_relaxed_shear_rate_resumes_with_the_shear_rate(full_run, tmp_path):
+    """A checkpoint written before the state held ``shear_rate_pressure`` (the relaxed shear rate
+    of mu(I)'s shear-induced pressure) is read with it equal to the checkpoint's shear rate; one
+    that holds it is read as written."""
+    case = _case(tmp_path, "old", pressure_model="eq11_shear")
+    setup = cm.build_solver(case, cm.settings_of(case))
+    arrays, meta = _checkpoint(full_run.directory / "checkpoints" / "checkpoint.npz")
+    arrays["shear_rate"] = np.full_like(arrays["phi"], 3.0)
+    arrays["shear_rate_pressure"] = np.full_like(arrays["phi"], 2.0)
+    written = tmp_path / "written.npz"
+    np.savez(written, meta=cm._meta_array(meta), **arrays)
+    cm.read_checkpoint(written, setup.solver)
+    assert np.all(setup.solver.state.shear_rate_pressure == 2.0)
+    old = tmp_path / "old.npz"
+    np.savez(old, meta=cm._meta_array(meta), **{k: v for k, v in arrays.items() if k != "shear_rate_pressure"})
+    cm.read_checkpoint(old, setup.solver)
+    assert np.all(setup.solver.state.shear_rate_pressure == 3.0)
+
+
 def test_guard_stops_on_nan_and_keeps_the_last_good_checkpoint(tmp_path, monkeypatch):
     case = _case(tmp_path, "nan")
     original = ContinuumSolver.step
