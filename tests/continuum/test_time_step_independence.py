@@ -13,6 +13,8 @@ the angle stays within 0.05 deg of the factor-4 one (37.846 against 37.832 measu
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 
@@ -22,9 +24,11 @@ from drumflow.continuum.model import build_solver, initial_bed, settings_of, sur
 pytestmark = pytest.mark.slow
 
 
+@functools.lru_cache(maxsize=None)
 def _rolling(factor: float, relaxation: float | None):
-    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "acoustic_courant_implicit": factor,
-            "max_time_step_s": 3e-3}
+    """(angle [deg], largest step-to-step velocity change of a packed cell [m/s], mean correlation
+    of consecutive changes) of the 20 rpm bed at 2.5 s; ``relaxation`` None: the default tau."""
+    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "acoustic_courant_implicit": factor}
     if relaxation is not None:
         cont["shear_pressure_relaxation_time_s"] = relaxation
     case = build_case({"model": {"kind": "continuum", "continuum": cont}, "operation": {"speed_rpm": 20.0}})
