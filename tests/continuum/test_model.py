@@ -188,10 +188,11 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
 
 
 def test_numerical_options_reach_the_solver():
-    """``stress_solve``, ``acoustic_courant_implicit``, ``max_time_step_s``,
-    ``implicit_pressure_iterations`` and ``shear_pressure_relaxation_time_s`` (defaults by closure:
-    4, 1.5e-3 s, 2 and none with kinetic theory; 8, 2e-3 s, 1 and sqrt(d/g)/4 with mu(I)'s
-    eq11_shear, none with its eq11) arrive in the solver's options;
+    """``stress_solve``, ``acoustic_courant_implicit``, ``acoustic_courant_start_up`` (for the first
+    ``start_up_s``, 0.5 s), ``max_time_step_s``, ``implicit_pressure_iterations`` and
+    ``shear_pressure_relaxation_time_s`` (defaults by closure: 6, 4, 2.5e-3 s, 2 and none with
+    kinetic theory; 8, 8, 2e-3 s, 1 and sqrt(d/g)/4 with mu(I)'s eq11_shear, none with its eq11)
+    arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
     groups; out-of-range values are refused."""
     def setup(**cont):
@@ -209,15 +210,19 @@ def test_numerical_options_reach_the_solver():
     assert shear.pressure_rate_relaxation_time == pytest.approx(0.25 * math.sqrt(2e-3 / 9.80665), rel=1e-12)
     assert options(pressure_model="eq11_shear",
                    shear_pressure_relaxation_time_s=0.01).pressure_rate_relaxation_time == 0.01
+    assert mu.acoustic_courant_start_up == 8.0 and mu.start_up_time == 0.5
     kt = options(solid_stress="kinetic_theory")
-    assert kt.acoustic_courant_implicit == 4.0 and kt.dt_max == 1.5e-3 and kt.implicit_pressure_iterations == 2
-    assert kt.pressure_rate_relaxation_time == 0.0
+    assert kt.acoustic_courant_implicit == 6.0 and kt.dt_max == 2.5e-3 and kt.implicit_pressure_iterations == 2
+    assert kt.acoustic_courant_start_up == 4.0 and kt.pressure_rate_relaxation_time == 0.0
+    started = options(solid_stress="kinetic_theory", acoustic_courant_start_up=3.0, start_up_s=0.25)
+    assert started.acoustic_courant_start_up == 3.0 and started.start_up_time == 0.25
     set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
                    max_time_step_s=5e-4, implicit_pressure_iterations=3)
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
     assert set_.implicit_pressure_iterations == 3
     for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5},
-                {"implicit_pressure_iterations": 0}, {"shear_pressure_relaxation_time_s": -1e-3}):
+                {"implicit_pressure_iterations": 0}, {"shear_pressure_relaxation_time_s": -1e-3},
+                {"acoustic_courant_start_up": 0.0}, {"start_up_s": -1.0}):
         with pytest.raises(CaseError, match=f"model.continuum.{next(iter(bad))}"):
             build_case({"model": {"kind": "continuum", "continuum": bad}})
 
@@ -285,8 +290,9 @@ def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     step: with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 60
     steps (the bed starts at 0.58) and no solids move faster than 0.3 m/s (the wall: 0.157 m/s);
     without the merging a sliver of alpha 5e-4 at the rising wall is driven past phi = 0.6 by its
-    unbalanced face fluxes and its neighbours splash at over 1 m/s (11 m/s at step 60 with the
-    acoustic factor 4)."""
+    unbalanced face fluxes and its neighbours splash faster than the merged bed ever moves (0.52 m/s
+    within 60 steps at the defaults since the evening of 2026-12-18; 11 m/s at step 60 with a first
+    step capped at 1.5e-3 s instead of 1.525e-3: the splash itself is erratic)."""
     def after(steps, merge):
         case = build_case({"operation": {"speed_rpm": 20.0}, "model": {"kind": "continuum", "continuum": {
             "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "cut_cell_merge_alpha": merge,
@@ -303,4 +309,4 @@ def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     phi_max, speed = after(60, 0.01)
     assert phi_max < 0.585 and speed < 0.3, (phi_max, speed)
     phi_max, speed = after(60, 0.0)
-    assert phi_max > 0.6 and speed > 1.0
+    assert phi_max > 0.6 and speed > 0.3, (phi_max, speed)

@@ -96,6 +96,23 @@ def test_slivers_do_not_set_the_acoustic_step():
     assert S.time_step() == pytest.approx(S.opt.acoustic_courant_implicit * g.h / c[k], rel=1e-6)
 
 
+def test_the_start_up_factor_sets_the_acoustic_step_before_the_start_up_time():
+    """``acoustic_courant_start_up`` replaces ``acoustic_courant_implicit`` while the simulated time
+    is below ``start_up_time``: the acoustic step of a bed at rest (no flow, so dt = C_ac h / c_max)
+    at t = 0 and at t = start_up_time stands in the ratio 4 : 6."""
+    g = drum_grid(0.075, 1 / 37.5)
+    S = _solver(g, options=SolverOptions(acoustic_courant_implicit=6.0, acoustic_courant_start_up=4.0,
+                                         start_up_time=0.5, dt_max=1.0))
+    S.set_bed_at_rest(-0.02)
+    S.refresh()
+    early = S.time_step()
+    S.state.time = 0.5
+    late = S.time_step()
+    assert early / late == pytest.approx(4.0 / 6.0, rel=1e-12)
+    assert late == pytest.approx(6.0 * g.h / float(S.wave_speed(S.state.phi, S.state.shear_rate)[
+        g.active & (S.state.phi > S.opt.phi_cfl) & (g.alpha >= S.opt.acoustic_alpha_min)].max()), rel=1e-12)
+
+
 def test_solids_in_the_wall_cells_do_not_move_into_the_wall():
     """A dilute suspension (phi = 0.003, no solid pressure or stress) in a still drum falls under
     gravity; the wall faces carry no flux, and the solids' cell velocity of every cut cell at the

@@ -142,8 +142,9 @@ class Setup:
 #: measured on the default drum and 004's (docs/models.md, "Coupling and time step" and the grid's
 #: "Cell merging of the slivers")
 CLOSURE_DEFAULTS = {
-    "max_time_step_s": (1.5e-3, 2e-3),        # dt_max [s]
-    "acoustic_courant_implicit": (4.0, 8.0),  # c dt/h of the implicit solid pressure
+    "max_time_step_s": (2.5e-3, 2e-3),        # dt_max [s]
+    "acoustic_courant_implicit": (6.0, 8.0),  # c dt/h of the implicit solid pressure
+    "acoustic_courant_start_up": (4.0, 8.0),  # the same during the first start_up_s
     "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
     "implicit_pressure_iterations": (2, 1),   # Picard solves of the implicit solid pressure
 }
@@ -190,6 +191,9 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                                          segregated_stress=s.stress_solve == "segregated",
                                                          acoustic_courant_implicit=numerical_setting(
                                                              s, "acoustic_courant_implicit"),
+                                                         acoustic_courant_start_up=numerical_setting(
+                                                             s, "acoustic_courant_start_up"),
+                                                         start_up_time=s.start_up_s,
                                                          pressure_rate_relaxation_time=shear_pressure_relaxation_time(
                                                              s, case),
                                                          implicit_pressure_iterations=numerical_setting(

@@ -108,6 +108,8 @@ class SolverOptions:
     shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
+    acoustic_courant_start_up: float = 0.0  # the smaller c dt / h before start_up_time (0: none)
+    start_up_time: float = 0.0  # [s] of simulated time with acoustic_courant_start_up
     implicit_pressure_iterations: int = 1  # solves of the implicit pressure: 1 linearised, more Picard (secant stiffness)
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
@@ -590,6 +592,10 @@ class ContinuumSolver:
             # its linearisation of a convex p_s(phi) holds only while a step compresses a cell by
             # a fraction of its distance to phi_min: a few cells per wave passage
             c_ac = o.acoustic_courant_implicit if o.implicit_solid_pressure else o.acoustic_courant
+            if o.implicit_solid_pressure and o.acoustic_courant_start_up > 0 and s.time < o.start_up_time:
+                # the start from rest (a dense bed under a turning wall) bursts at factors its
+                # rolling bed takes (kinetic theory on 004's drum: docs/models.md)
+                c_ac = min(c_ac, o.acoustic_courant_start_up)
             dt = min(dt, c_ac * g.h / (umax + cmax))
         return dt
 

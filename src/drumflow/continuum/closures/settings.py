@@ -147,10 +147,19 @@ class ContinuumSettings(BaseModel):
     )
     acoustic_courant_implicit: float | None = Field(
         None, gt=0, le=8,
-        description="largest c dt/h of the solid-pressure waves with the implicit coupling; default 4 with "
-        "kinetic_theory (which needs its 2 implicit_pressure_iterations there: linearised, 004's drum dilates and "
-        "slumps from rest; at 6 it slumps either way), 8 with mu_i (at 001's mesh the same angles as at 4, within "
-        "0.02 deg, with the relaxed shear rate of its shear-induced pressure); docs/models.md",
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling, after the start-up; "
+        "default 6 with kinetic_theory (its rolling beds keep their angles within 0.07 deg of factor 4), 8 with mu_i "
+        "(at 001's mesh the same angles as at 4, within 0.02 deg, with the relaxed shear rate of its "
+        "shear-induced pressure); docs/models.md",
+    )
+    acoustic_courant_start_up: float | None = Field(
+        None, gt=0, le=8,
+        description="c dt/h during the first start_up_s of simulated time; default 4 with kinetic_theory (with its 2 "
+        "implicit_pressure_iterations: linearised, or at 6, 004's drum bursts from rest and slumps), the "
+        "acoustic_courant_implicit with mu_i; docs/models.md",
+    )
+    start_up_s: float = Field(
+        0.5, ge=0, le=1e4, description="simulated time [s] from t = 0 with acoustic_courant_start_up"
     )
     implicit_pressure_iterations: int | None = Field(
         None, ge=1, le=5,
@@ -161,9 +170,9 @@ class ContinuumSettings(BaseModel):
     )
     max_time_step_s: float | None = Field(
         None, gt=0, le=0.01,
-        description="largest time step [s]; default 1.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh its "
-        "steps are set by eq 11's waves below that, 1.6-1.7e-3 s; the coarse default case steps at 2e-3, 0.15 deg "
-        "below its angle at 1e-3); docs/models.md",
+        description="largest time step [s]; default 2.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh "
+        "their rolling steps are set by the pressure waves below that, 2.2e-3 and 1.6-1.7e-3 s; the coarse default "
+        "case steps at mu_i's 2e-3, 0.15 deg below its angle at 1e-3); docs/models.md",
     )
     courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
