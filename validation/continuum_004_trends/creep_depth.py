@@ -4,6 +4,12 @@ For each run, on the centre normal (mean fields): the drum-frame speed |u - omeg
 zero-velocity interface as a fraction of its value at the free surface, the depth where it has
 fallen to 10 % of that value (the bottom of the sheared bed), and Theta and the shear rate there.
 004's Theta falls to zero at its interface; a local Theta can do so only where the shear stops.
+Then 004's own reading of the interface (its section 3: "the point at which the granular
+temperature is zero"): the smallest Theta on the normal below Theta's maximum and above the last
+cell of the bed (phi > 0.3), its depth, the solid fraction, drum-frame speed and shear rate there,
+and Theta in the bed's last cell, at the no-slip wall (004 has Theta rise in a thin layer there);
+and the depth of the hot layer, where Theta has fallen to 10 % of its maximum (004: the active
+layer thickens as e rises).
 
     python validation/continuum_004_trends/creep_depth.py [FOLDER]   (default: this folder)
 """
@@ -46,6 +52,31 @@ def creep_rows(folder: Path) -> list[str]:
     return lines
 
 
+def theta_minimum_rows(folder: Path) -> list[str]:
+    """004's interface (Theta's smallest value below its maximum on the centre normal), per run."""
+    profiles: dict[str, list[list[float]]] = {}
+    with open(folder / "profiles.csv") as fh:
+        for r in csv.DictReader(fh):
+            profiles.setdefault(r["run"], []).append(
+                [float(r[k]) for k in ("z_mm", "phi", "u_drum_frame_m_s", "theta_m2_s2", "shear_rate_1_s")])
+    lines = []
+    for run, rows in profiles.items():
+        z, phi, u_drum, theta, gamma = np.array(rows)[np.array(rows)[:, 0] >= 0].T
+        last = int(np.nonzero(phi > 0.3)[0][-1])
+        i_max = int(np.argmax(theta[:last + 1]))
+        k = i_max + int(np.argmin(theta[i_max:last + 1]))
+        ratio = theta[:last + 1] / theta[i_max]
+        below = i_max + int(np.argmax(ratio[i_max:] < 0.1))  # first cell under 10 % (k's ratio is smaller)
+        z_hot = z[below - 1] + (ratio[below - 1] - 0.1) / (ratio[below - 1] - ratio[below]) * (z[below] - z[below - 1])
+        lines.append(
+            f"{run}: Theta/max smallest {theta[k] / theta[i_max]:.4f} at {z[k]:.1f} mm of the {z[last]:.1f} mm bed "
+            f"(phi {phi[k]:.4f}, drum-frame speed {u_drum[k] / u_drum[0]:.3f} of the surface's, shear rate "
+            f"{gamma[k]:.2f} 1/s); Theta/max {theta[last] / theta[i_max]:.3f} in the bed's last cell; "
+            f"Theta/max below 0.1 from {z_hot:.1f} mm")
+    return lines
+
+
 if __name__ == "__main__":
     folder = Path(sys.argv[1]) if len(sys.argv) > 1 else Path(__file__).resolve().parent
     print("\n".join(creep_rows(folder)))
+    print("\n".join(theta_minimum_rows(folder)))
