@@ -52,26 +52,39 @@ def creep_rows(folder: Path) -> list[str]:
     return lines
 
 
-def theta_minimum_rows(folder: Path) -> list[str]:
-    """004's interface (Theta's smallest value below its maximum on the centre normal), per run."""
-    profiles: dict[str, list[list[float]]] = {}
+def bed_profiles(folder: Path) -> dict[str, dict[str, np.ndarray]]:
+    """Every run's centre-normal profile of ``profiles.csv`` below the free surface (z >= 0), down to
+    the bed's last cell (phi > 0.3): ``z`` [mm], ``phi``, ``u_drum`` [m/s], ``theta`` [m^2/s^2],
+    ``gamma`` [1/s]."""
+    keys = {"z": "z_mm", "phi": "phi", "u_drum": "u_drum_frame_m_s", "theta": "theta_m2_s2",
+            "gamma": "shear_rate_1_s"}
+    rows: dict[str, list[list[float]]] = {}
     with open(folder / "profiles.csv") as fh:
         for r in csv.DictReader(fh):
-            profiles.setdefault(r["run"], []).append(
-                [float(r[k]) for k in ("z_mm", "phi", "u_drum_frame_m_s", "theta_m2_s2", "shear_rate_1_s")])
+            if float(r["z_mm"]) >= 0:
+                rows.setdefault(r["run"], []).append([float(r[k]) for k in keys.values()])
+    out = {}
+    for run, values in rows.items():
+        cols = np.array(values).T
+        last = int(np.nonzero(cols[1] > 0.3)[0][-1]) + 1
+        out[run] = {name: col[:last] for name, col in zip(keys, cols)}
+    return out
+
+
+def theta_minimum_rows(folder: Path) -> list[str]:
+    """004's interface (Theta's smallest value below its maximum on the centre normal), per run."""
     lines = []
-    for run, rows in profiles.items():
-        z, phi, u_drum, theta, gamma = np.array(rows)[np.array(rows)[:, 0] >= 0].T
-        last = int(np.nonzero(phi > 0.3)[0][-1])
-        i_max = int(np.argmax(theta[:last + 1]))
-        k = i_max + int(np.argmin(theta[i_max:last + 1]))
-        ratio = theta[:last + 1] / theta[i_max]
+    for run, p in bed_profiles(folder).items():
+        z, theta = p["z"], p["theta"]
+        i_max = int(np.argmax(theta))
+        k = i_max + int(np.argmin(theta[i_max:]))
+        ratio = theta / theta[i_max]
         below = i_max + int(np.argmax(ratio[i_max:] < 0.1))  # first cell under 10 % (k's ratio is smaller)
         z_hot = z[below - 1] + (ratio[below - 1] - 0.1) / (ratio[below - 1] - ratio[below]) * (z[below] - z[below - 1])
         lines.append(
-            f"{run}: Theta/max smallest {theta[k] / theta[i_max]:.4f} at {z[k]:.1f} mm of the {z[last]:.1f} mm bed "
-            f"(phi {phi[k]:.4f}, drum-frame speed {u_drum[k] / u_drum[0]:.3f} of the surface's, shear rate "
-            f"{gamma[k]:.2f} 1/s); Theta/max {theta[last] / theta[i_max]:.3f} in the bed's last cell; "
+            f"{run}: Theta/max smallest {ratio[k]:.4f} at {z[k]:.1f} mm of the {z[-1]:.1f} mm bed "
+            f"(phi {p['phi'][k]:.4f}, drum-frame speed {p['u_drum'][k] / p['u_drum'][0]:.3f} of the surface's, "
+            f"shear rate {p['gamma'][k]:.2f} 1/s); Theta/max {ratio[-1]:.3f} in the bed's last cell; "
             f"Theta/max below 0.1 from {z_hot:.1f} mm")
     return lines
 

@@ -13,25 +13,11 @@ drum). Depth from the free surface (phi crossing half the bulk value).
 from __future__ import annotations
 
 import argparse
-import csv
+import sys
 from pathlib import Path
 
-import numpy as np
-
-
-def read_profile(folder: Path, run: str) -> dict[str, np.ndarray] | None:
-    """The run's centre-normal profile below the free surface (z >= 0, down to the bed's last cell
-    with phi > 0.3), or None if the sweep has no such run."""
-    rows = []
-    with open(folder / "profiles.csv") as fh:
-        for r in csv.DictReader(fh):
-            if r["run"] == run:
-                rows.append([float(r[k]) for k in ("z_mm", "phi", "u_drum_frame_m_s", "theta_m2_s2")])
-    if not rows:
-        return None
-    z, phi, u_drum, theta = np.array(rows)[np.array(rows)[:, 0] >= 0].T
-    last = int(np.nonzero(phi > 0.3)[0][-1]) + 1
-    return {"z": z[:last], "theta": theta[:last], "u_drum": u_drum[:last]}
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from creep_depth import bed_profiles  # noqa: E402
 
 
 def main() -> None:
@@ -48,8 +34,9 @@ def main() -> None:
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 4), sharey=True)
     for item in args.folders:
         path, _, name = item.partition("=")
+        profiles = bed_profiles(Path(path))
         for run in args.run:
-            prof = read_profile(Path(path), run)
+            prof = profiles.get(run)
             if prof is None:
                 continue
             label = (name or Path(path).name) + (f" {run}" if len(args.run) > 1 else "")
