@@ -106,6 +106,26 @@ def timed(threads: int, steps: int, rebuild: bool) -> dict:
             "engine_mb": engine_bytes(eng) / 1e6, "ke": eng.kinetic_energy(), "torque": eng.drum_torque_now()}
 
 
+def trajectory_digest(steps: int, rebuild: bool) -> dict:
+    """SHA-256 of position, velocity and angular velocity (id order) after ``steps`` steps on one
+    thread from the cached settled state."""
+    import hashlib
+
+    import numba
+
+    numba.set_num_threads(1)
+    eng, source = settled_engine(rebuild)
+    eng.config.threads = 1
+    eng.advance(steps)
+    st = eng.state
+    order = np.argsort(st.ids, kind="stable")
+    digest = hashlib.sha256()
+    for a in (st.position, st.velocity, st.angular_velocity):
+        digest.update(np.ascontiguousarray(a[order]).tobytes())
+    return {"case": "glass20k", "steps": steps, "threads": 1, "state": source, "sha256": digest.hexdigest(),
+            "kinetic_energy_j": eng.kinetic_energy()}
+
+
 def main(argv=None) -> int:
     import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
     import numba
@@ -113,7 +133,13 @@ def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=5000)
     p.add_argument("--rebuild-cache", action="store_true")
+    p.add_argument("--trajectory", type=int, default=0, metavar="STEPS",
+                   help="instead of timing: advance STEPS steps on 1 thread from the settled state and print "
+                        "the SHA-256 of the particle arrays (a refactor must leave it unchanged)")
     a = p.parse_args(argv)
+    if a.trajectory:
+        print(json.dumps(trajectory_digest(a.trajectory, a.rebuild_cache)))
+        return 0
     cpu = platform.processor() or platform.machine()
     try:
         for line in open("/proc/cpuinfo"):
