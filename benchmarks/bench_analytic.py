@@ -14,7 +14,7 @@ import timeit
 
 import numpy as np
 
-from drumflow.analytic import model, regimes
+from drumflow.models.analytic import model, regimes
 from drumflow.case import default_case
 
 

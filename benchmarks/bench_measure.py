@@ -1,6 +1,6 @@
 """Benchmark of ``measure``: 100 snapshots of about 20,000 particles (a synthetic rolling bed with a
 flowing layer, two species for the mixing indices), measured end to end by
-:func:`drumflow.analysis.measure.analyse_particles` (coarse graining, surfaces of every frame,
+:func:`drumflow.measure.measure.analyse_particles` (coarse graining, surfaces of every frame,
 layer, zones, regime, Lacey and nearest-neighbour indices of every frame, axial profiles).
 Target: under 10 s on 2 cores. Prints the time and the machine.
 
@@ -32,9 +32,9 @@ def main() -> None:
     import numpy as np
 
     numba.set_num_threads(min(args.threads, numba.config.NUMBA_NUM_THREADS))
-    from drumflow.analysis.frames import DrumGeometry
-    from drumflow.analysis.measure import analyse_particles
-    from drumflow.analysis.synthetic import synthetic_bed
+    from drumflow.core.frames import DrumGeometry
+    from drumflow.measure.measure import analyse_particles
+    from drumflow.measure.synthetic import synthetic_bed
 
     t0 = time.perf_counter()
     frames = synthetic_bed(radius_m=0.075, length_m=0.03, fill=0.263, angle_deg=33.0, n_frames=args.frames,
@@ -62,8 +62,8 @@ def main() -> None:
     print(f"  angle {m['angle_of_repose_deg']:.2f} deg (set 33), depth {m['flowing_depth_m'] * 1e3:.2f} mm (set 10), "
           f"Lacey {m['mixing']['lacey_final']:.3f}, regime {m['regime']}")
     if args.vtk:
-        from drumflow.io.readers import read_source
-        from drumflow.io.vtk import write_particle_series
+        from drumflow.measure.readers import read_source
+        from drumflow.run.vtk import write_particle_series
 
         with tempfile.TemporaryDirectory() as tmp:
             t0 = time.perf_counter()

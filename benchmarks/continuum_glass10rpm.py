@@ -65,7 +65,7 @@ def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
     import numba
     import numpy as np
 
-    from drumflow.continuum.model import ContinuumRunError, build_solver, initial_bed, settings_of
+    from drumflow.models.continuum.model import ContinuumRunError, build_solver, initial_bed, settings_of
 
     case = make_case(lr, solid_stress)
     s = settings_of(case)

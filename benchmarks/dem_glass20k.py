@@ -46,7 +46,7 @@ def make_case():
 
 
 def make_settings():
-    from drumflow.dem.settings import DemSettings
+    from drumflow.case.dem import DemSettings
 
     return DemSettings(normal_law="hertz", tangential_law="mindlin", rolling_law="cdt", time_step_s=2e-5,
                        neighbour_skin_m=1e-3, particle_count=N_PARTICLES, settle_max_time_s=1.0,
@@ -54,9 +54,9 @@ def make_settings():
 
 
 def settled_engine(rebuild: bool):
-    from drumflow.dem.engine import Engine
-    from drumflow.dem.model import build_setup, filled_engine
-    from drumflow.io.results import RunLog, atomic_path
+    from drumflow.models.dem.engine import Engine
+    from drumflow.models.dem.model import build_setup, filled_engine
+    from drumflow.core.files import RunLog, atomic_path
 
     case, s = make_case(), make_settings()
     setup = build_setup(case, s)

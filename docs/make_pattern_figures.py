@@ -10,7 +10,7 @@ between the markers ``<!-- pattern-table:start -->`` and ``<!-- pattern-table:en
 material density and none of the photographed inputs (alpha_l, R03, h, alpha3). This script takes
 R = 0.2 m and a bulk density of 1500 kg/m^3 (the geometry does not depend on it: only p/gamma enters
 eqs 8-9), and estimates everything else: the surface angle and mid-layer depth with
-drumflow.analytic.pattern.heuristic_surface_estimate, the lifting angle with
+drumflow.models.analytic.pattern.heuristic_surface_estimate, the lifting angle with
 estimate_lifting_angle and three sections with estimate_inputs. All five figures share one velocity
 scale (000 section 5).
 """
@@ -21,7 +21,7 @@ import math
 import sys
 from pathlib import Path
 
-from drumflow.analytic.pattern import three_zone_pattern
+from drumflow.models.analytic.pattern import three_zone_pattern
 from drumflow.report.pattern_figure import draw_pattern
 
 HERE = Path(__file__).resolve().parent

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from drumflow.analytic.batch import evaluate_batch
+from drumflow.models.analytic.batch import evaluate_batch
 from drumflow.case import CaseError, build_case
 from drumflow.sweep.calibrate import calibrate
 

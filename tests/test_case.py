@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from drumflow.case import CaseError, build_case, default_case, load_case, load_case_text
-from drumflow.materials import MATERIALS, get_material
+from drumflow.case.materials import MATERIALS, get_material
 
 
 def test_default_case_is_the_001_glass_drum_at_10_rpm():

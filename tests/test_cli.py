@@ -126,11 +126,11 @@ def test_bad_input_exits_non_zero_with_one_line(args, needle):
 def test_case_reference_in_readme_is_current():
     from pathlib import Path
 
-    from drumflow.docs import readme_with_reference
+    from drumflow.case.reference import readme_with_reference
 
     readme = Path(__file__).resolve().parents[1] / "README.md"
     text = readme.read_text(encoding="utf-8")
-    assert readme_with_reference(text) == text, "run: python -m drumflow.docs README.md"
+    assert readme_with_reference(text) == text, "run: python -m drumflow.case.reference README.md"
 
 
 def test_a_run_stopped_by_the_guard_exits_1_with_one_line(tmp_path):

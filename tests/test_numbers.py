@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from drumflow.materials import get_fluid, get_material
-from drumflow.numbers import (
+from drumflow.case.materials import get_fluid, get_material
+from drumflow.core.numbers import (
     critical_speed_rad_s,
     critical_speed_rpm,
     dimensionless_groups,

@@ -1,4 +1,4 @@
-"""Tests of the three-zone flow pattern of seed 000 (drumflow.analytic.pattern).
+"""Tests of the three-zone flow pattern of seed 000 (drumflow.models.analytic.pattern).
 
 Each test names the analytic answer it compares with.
 """
@@ -14,8 +14,8 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from drumflow.analytic import pattern as P
-from drumflow.analytic.pattern import (
+from drumflow.models.analytic import pattern as P
+from drumflow.models.analytic.pattern import (
     LayerSection,
     band_widths,
     cubic_largest_real_root,

@@ -16,7 +16,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
-from drumflow.analytic.regimes import (
+from drumflow.models.analytic.regimes import (
     REGIMES,
     centrifuging_froude,
     classify_regime,
@@ -26,8 +26,8 @@ from drumflow.analytic.regimes import (
     regime_names,
     slipping_froude_limit,
 )
-from drumflow.analytic.scaling import segment_half_angle_rad
-from drumflow.numbers import froude_number, rpm_to_rad_s
+from drumflow.models.analytic.scaling import segment_half_angle_rad
+from drumflow.core.numbers import froude_number, rpm_to_rad_s
 
 ROUGH = 1.0
 REF_RATIO = 0.01

@@ -6,7 +6,7 @@ import json
 
 import pytest
 
-from drumflow.io.results import atomic_path, atomic_write_text, to_json_text, write_json
+from drumflow.core.files import atomic_path, atomic_write_text, to_json_text, write_json
 
 
 def test_atomic_write_replaces_the_file_whole(tmp_path):

@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from scipy import stats
 from scipy.integrate import cumulative_trapezoid, trapezoid
 
-from drumflow.analytic.scaling import (
+from drumflow.models.analytic.scaling import (
     CHEN2024_TABLE_I,
     angle_of_repose_estimate_rad,
     fit_angle_scaling,
@@ -21,8 +21,8 @@ from drumflow.analytic.scaling import (
     table_i_fit,
     theta_ave_rad,
 )
-from drumflow.materials import get_fluid, get_material
-from drumflow.numbers import froude_modified, rpm_to_rad_s
+from drumflow.case.materials import get_fluid, get_material
+from drumflow.core.numbers import froude_modified, rpm_to_rad_s
 
 GLASS = get_material("glass")
 AIR = get_fluid("air")

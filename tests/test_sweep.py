@@ -60,8 +60,8 @@ def test_invalid_sweep_stops_before_any_work(axes, needle):
 
 
 def test_batch_evaluation_equals_ordinary_analytic_runs():
-    from drumflow.analytic.batch import evaluate_batch
-    from drumflow.analytic.model import analytic_answers, analytic_metrics
+    from drumflow.models.analytic.batch import evaluate_batch
+    from drumflow.models.analytic.model import analytic_answers, analytic_metrics
 
     cases = [build_case(apply_overrides({}, o)) for o in (
         {"operation.speed_rpm": 3.0, "operation.fill": 0.3},

@@ -29,7 +29,7 @@ def _prefer_openmp_threads() -> None:
 
 _prefer_openmp_threads()
 
-from .api import measure, pattern, regime, run  # noqa: E402
-from .case import Case, CaseError, load_case  # noqa: E402
+from drumflow.api import measure, pattern, regime, run  # noqa: E402
+from drumflow.case import Case, CaseError, load_case  # noqa: E402
 
 __all__ = ["Case", "CaseError", "__version__", "load_case", "measure", "pattern", "regime", "run"]

@@ -1,5 +1,5 @@
 """``python -m drumflow`` is the ``drumflow`` command."""
 
-from .cli import main
+from drumflow.cli import main
 
 main()

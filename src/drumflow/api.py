@@ -12,10 +12,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from . import __version__
-from .case import Case, load_case
-from .io.results import RunLog, atomic_write_text, write_json, write_netcdf
-from .registry import load_model
+from drumflow import __version__
+from drumflow.case import Case, load_case
+from drumflow.core.files import RunLog, atomic_write_text, write_json, write_netcdf
+from drumflow.core.registry import load_model
 
 
 @dataclass(frozen=True)
@@ -62,13 +62,13 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None) ->
         metrics = {"drumflow_version": __version__, "model": case.model.kind}
         metrics.update(result.metrics)
         if result.measurable is not None:
-            from .analysis.measure import measure as measure_source
+            from drumflow.measure.measure import measure as measure_source
 
             measured = measure_source(result.measurable, case=case, figures=False)
             for key, value in measured.items():
                 if key not in metrics and key not in ("model", "drumflow_version", "wall_time_s"):
                     metrics[key] = value
-            log.info("measured the model output with drumflow.analysis")
+            log.info("measured the model output with drumflow.measure")
         metrics["wall_time_s"] = wall_time_s
         log.info(f"model finished in {wall_time_s:.3f} s")
 
@@ -84,7 +84,7 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None) ->
         write_json(directory / "metrics.json", metrics)
         log.info("wrote metrics.json")
 
-        from .report.html import render_report
+        from drumflow.report.html import render_report
 
         atomic_write_text(
             directory / "report.html",
@@ -102,8 +102,8 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None) ->
 def measure(source, out: str | Path | None = None, case: Case | str | Path | None = None, **options) -> dict[str, Any]:
     """Metrics (and with ``out`` fields and figures) of any source: a drumflow result folder, a
     LIGGGHTS/LAMMPS dump, VTK files, continuum fields or an end-view photograph
-    (:func:`drumflow.analysis.measure.measure`; ``drumflow measure`` is the same call)."""
-    from .analysis.measure import measure as measure_source
+    (:func:`drumflow.measure.measure.measure`; ``drumflow measure`` is the same call)."""
+    from drumflow.measure.measure import measure as measure_source
 
     return measure_source(source, case=None if case is None else resolve(case), out=out, **options)
 
@@ -115,12 +115,12 @@ def regime(case: Case | str | Path | None = None, out: str | Path | None = None)
     """
     import math
 
-    from .analytic.model import regime_summary
+    from drumflow.models.analytic.model import regime_summary
 
     case = resolve(case)
     answer = regime_summary(case)
     if out is not None:
-        from .report.regime_map import draw_regime_map
+        from drumflow.report.regime_map import draw_regime_map
 
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
@@ -140,7 +140,7 @@ def pattern(case: Case | str | Path | None = None, out: str | Path | None = None
     ``out/pattern.png`` and ``out/metrics.json``. Raises ``ValueError`` with the reason when the
     pattern cannot be built for the case (e.g. a regime without a sliding layer).
     """
-    from .analytic.model import analytic_answers, analytic_metrics
+    from drumflow.models.analytic.model import analytic_answers, analytic_metrics
 
     case = resolve(case)
     answers = analytic_answers(case)
@@ -149,7 +149,7 @@ def pattern(case: Case | str | Path | None = None, out: str | Path | None = None
     metrics = {"drumflow_version": __version__, "model": "analytic"}
     metrics.update(analytic_metrics(answers))
     if out is not None:
-        from .report.pattern_figure import draw_pattern
+        from drumflow.report.pattern_figure import draw_pattern
 
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)

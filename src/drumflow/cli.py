@@ -14,7 +14,7 @@ from typing import Any, Optional
 
 import typer
 
-from .case import CaseError
+from drumflow.case import CaseError
 
 app = typer.Typer(
     add_completion=False,
@@ -41,7 +41,7 @@ def _case_from_options(
     extra_analytic: dict[str, Any] | None = None,
 ):
     """A case: the case file (or the default), with the options given on the line laid over it."""
-    from .case import build_case, read_toml
+    from drumflow.case import build_case, read_toml
 
     data: dict[str, Any] = {} if case_path is None else read_toml(case_path)
 
@@ -82,7 +82,7 @@ def run(
     resume: bool = typer.Option(False, "--resume", help="continue from the last checkpoint in the result folder"),
 ) -> None:
     """Run a case on its model and write the result folder."""
-    from . import api
+    from drumflow import api
 
     try:
         resolved = api.resolve(case)
@@ -90,8 +90,8 @@ def run(
             resolved = with_resume(resolved)
     except CaseError as exc:
         _fail(str(exc))
-    from .dem.fill import FillError
-    from .result import RunStopped
+    from drumflow.models.dem.fill import FillError
+    from drumflow.core.result import RunStopped
 
     try:
         output = api.run(resolved, out)
@@ -130,7 +130,7 @@ def regime(
     out: Optional[Path] = typer.Option(None, "--out", help="folder for regime.json and regime_map.png"),
 ) -> None:
     """The flow regime and dimensionless groups of a drum (Mellmann 2001 bands)."""
-    from . import api
+    from drumflow import api
 
     try:
         resolved = _case_from_options(case, radius, rpm, fill, material, fluid, diameter, wall_friction)
@@ -174,7 +174,7 @@ def pattern(
     out: Path = typer.Option(Path("drumflow-pattern"), "--out", help="folder for pattern.png and metrics.json"),
 ) -> None:
     """The three-zone flow pattern of seed 000: zones, sliding line, velocity profiles."""
-    from . import api
+    from drumflow import api
 
     extra: dict[str, Any] = {}
     try:
@@ -207,7 +207,7 @@ def sweep(
     retry_failed: bool = typer.Option(False, "--retry-failed", help="run again the points recorded as failed"),
 ) -> None:
     """Run a parameter sweep (resumable): every point's metrics in sweep.csv / sweep.nc, and figures."""
-    from .sweep import run_sweep
+    from drumflow.sweep import run_sweep
 
     try:
         result = run_sweep(sweep_file, out, scheduler=scheduler, workers=workers, retry_failed=retry_failed)
@@ -227,7 +227,7 @@ def calibrate(
     workers: Optional[int] = typer.Option(None, "--workers", help="local Dask workers (runs mode)"),
 ) -> None:
     """Fit case parameters to measured targets (differential evolution, batches in parallel)."""
-    from .sweep.calibrate import calibrate as run_calibration
+    from drumflow.sweep.calibrate import calibrate as run_calibration
 
     try:
         result = run_calibration(calibration_file, out, scheduler=scheduler, workers=workers)
@@ -243,7 +243,7 @@ def calibrate(
 
 
 def _measure(*args, **kwargs) -> None:
-    from .analysis.command import measure_command
+    from drumflow.measure.command import measure_command
 
     try:
         return measure_command(*args, **kwargs)
@@ -252,11 +252,11 @@ def _measure(*args, **kwargs) -> None:
 
 
 def _register_measure() -> None:
-    """``drumflow measure``: the command function of :mod:`drumflow.analysis.command`, with bad
+    """``drumflow measure``: the command function of :mod:`drumflow.measure.command`, with bad
     input turned into the one-line error of every other command."""
     import functools
 
-    from .analysis.command import measure_command
+    from drumflow.measure.command import measure_command
 
     app.command("measure", help=(measure_command.__doc__ or "").strip().split("\n\n")[0])(
         functools.wraps(measure_command)(_measure)
@@ -269,7 +269,7 @@ _register_measure()
 @app.command()
 def check(case: Path = typer.Argument(..., help="case file (TOML)")) -> None:
     """Validate a case file and print it resolved (every default filled in)."""
-    from .case import load_case
+    from drumflow.case import load_case
 
     try:
         typer.echo(load_case(case).to_toml(), nl=False)
@@ -280,7 +280,7 @@ def check(case: Path = typer.Argument(..., help="case file (TOML)")) -> None:
 @app.command("case-reference")
 def case_reference() -> None:
     """Print the case-file reference (Markdown), generated from the schema."""
-    from .docs import case_reference_markdown
+    from drumflow.case.reference import case_reference_markdown
 
     typer.echo(case_reference_markdown(), nl=False)
 

@@ -185,7 +185,7 @@ def active_cells_theta(fields_nc, omega, frac=0.25, phi_min=0.3):
 def run_one(name, mesh, duration, outdir=HERE, overrides=None):
     from drumflow import api
     from drumflow.case import build_case
-    from drumflow.result import RunStopped
+    from drumflow.core.result import RunStopped
 
     e, rpm = RUNS[name]
     out = outdir / "out" / name

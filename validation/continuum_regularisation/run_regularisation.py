@@ -1,7 +1,7 @@
 """Does the drum converge as the mu(I) regularisation is tightened? (issue 4)
 
 mu(I) has no viscosity at zero shear rate; drumflow regularises it as
-``eta = mu(I) p_s / sqrt(gamma_dot^2 + gamma_reg^2)`` (:mod:`drumflow.continuum.closures.mu_i`), so a
+``eta = mu(I) p_s / sqrt(gamma_dot^2 + gamma_reg^2)`` (:mod:`drumflow.models.continuum.closures.mu_i`), so a
 bed at rest is a very viscous fluid, not a solid. This script runs the 001 glass drum (dry, 10 rpm,
 fill 0.25) with ``shear_rate_reg_per_s`` = 10, 1, 0.1, 0.01, 1e-3 (the default) and 1e-4 1/s and tabulates
 the dynamic angle, the flowing depth, the surface speed and the creep of the passive bed (its

@@ -63,7 +63,7 @@ def case_dict(material, fluid, rpm, extra, mesh, duration, out):
 def run_one(name, mesh, duration):
     from drumflow import api
     from drumflow.case import build_case
-    from drumflow.result import RunStopped
+    from drumflow.core.result import RunStopped
 
     material, fluid, rpm, extra = RUNS[name]
     out = HERE / "out" / name

@@ -7,7 +7,7 @@ from pathlib import Path
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from ..io.results import atomic_path
+from drumflow.core.files import atomic_path
 
 
 def new_figure(width_in: float = 7.0, height_in: float = 5.0) -> Figure:

@@ -17,7 +17,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, FancyArrowPatch, Patch, Polygon
 
-from drumflow.analytic.pattern import FlowPattern
+from drumflow.models.analytic.pattern import FlowPattern
 from drumflow.report.figures import save_figure
 
 __all__ = ["draw_pattern", "default_velocity_scale"]
@@ -58,7 +58,7 @@ def draw_pattern(
     velocity scale, with a legend and a velocity scale bar.
 
     Args:
-        pattern: a :class:`~drumflow.analytic.pattern.FlowPattern`.
+        pattern: a :class:`~drumflow.models.analytic.pattern.FlowPattern`.
         path: output file; written atomically (``<name>.tmp.png`` in the same folder, then renamed).
         title: figure title; a default naming psi_omega and kappa is used when None.
         velocity_scale_m_per_m_s: drawing length per unit velocity; pass the same value to several

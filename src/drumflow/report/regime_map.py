@@ -1,7 +1,7 @@
 """The regime map: Froude number (log axis) against fill degree, regions coloured by regime.
 
-Uses :func:`drumflow.analytic.regimes.classify_regime_grid` on a fine grid, so the map shows exactly
-what the classifier answers; the analytic boundaries of :func:`~drumflow.analytic.regimes.regime_boundaries`
+Uses :func:`drumflow.models.analytic.regimes.classify_regime_grid` on a fine grid, so the map shows exactly
+what the classifier answers; the analytic boundaries of :func:`~drumflow.models.analytic.regimes.regime_boundaries`
 are drawn over it as lines. Regions where ``transition`` is true (two bands or criteria overlap) are
 drawn lighter and hatched. Matplotlib's object API only (no pyplot, no global state); the file is
 written atomically (temporary name in the same folder, then ``os.replace``).
@@ -17,7 +17,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from drumflow.report.figures import new_figure, save_figure
-from drumflow.analytic.regimes import (
+from drumflow.models.analytic.regimes import (
     DEFAULT_BED_FRICTION_ANGLE_RAD,
     HENEIN_REFERENCE_PARTICLE_TO_DRUM_RATIO,
     REGIMES,

@@ -20,8 +20,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from ..io.results import atomic_write_text, write_json
-from .spec import Sweep, SweepSpec, load_sweep, sweep_from_data
+from drumflow.core.files import atomic_write_text, write_json
+from drumflow.sweep.spec import Sweep, SweepSpec, load_sweep, sweep_from_data
 
 __all__ = ["Sweep", "SweepOutput", "SweepSpec", "load_sweep", "run_sweep", "sweep_from_data"]
 
@@ -48,7 +48,7 @@ def _spec_hash(sweep: Sweep) -> str:
 
 def choose_mode(sweep: Sweep) -> str:
     """``runs`` or ``batch`` for a sweep (see :class:`drumflow.sweep.spec.Execution`)."""
-    from ..case import build_case
+    from drumflow.case import build_case
 
     mode = sweep.spec.execution.mode
     kind = build_case(sweep.base_data).model.kind
@@ -69,8 +69,8 @@ def run_sweep(
     retry_failed: bool = False,
 ) -> SweepOutput:
     """Run (or resume) a sweep into ``out`` and gather its table and figures."""
-    from ..case import build_case
-    from . import execute, figures, gather
+    from drumflow.case import build_case
+    from drumflow.sweep import execute, figures, gather
 
     start = time.perf_counter()
     if not isinstance(sweep, Sweep):

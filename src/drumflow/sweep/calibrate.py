@@ -54,9 +54,9 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from ..case import CaseError, build_case, case_error_from, read_toml
-from ..io.results import atomic_write_text, write_json
-from .spec import apply_overrides, base_case_data
+from drumflow.case import CaseError, build_case, case_error_from, read_toml
+from drumflow.core.files import atomic_write_text, write_json
+from drumflow.sweep.spec import apply_overrides, base_case_data
 
 PENALTY = 1e12
 
@@ -212,8 +212,8 @@ def calibrate(source: str | Path | dict, out: str | Path, scheduler: str | None 
     ``out/calibrated_case.toml`` and ``out/figures/``."""
     from scipy.optimize import differential_evolution
 
-    from ..sweep import BATCH_MODELS
-    from .evaluate import CaseEvaluator
+    from drumflow.sweep import BATCH_MODELS
+    from drumflow.sweep.evaluate import CaseEvaluator
 
     if isinstance(source, dict):
         spec, base, targets = spec_from_data(source, directory or Path("."))
@@ -293,7 +293,7 @@ def _finite(value) -> float | None:
 
 
 def _figures(calibration: CalibrationResult, directory: Path) -> None:
-    from ..report.figures import new_figure, save_figure
+    from drumflow.report.figures import new_figure, save_figure
 
     rows = calibration.targets
     fig = new_figure(max(6.0, 1.1 * len(rows) + 2), 4.2)

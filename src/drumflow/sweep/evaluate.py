@@ -11,8 +11,8 @@ import os
 from pathlib import Path
 from typing import Any
 
-from ..case import CaseError, build_case
-from .spec import Point
+from drumflow.case import CaseError, build_case
+from drumflow.sweep.spec import Point
 
 
 class CaseEvaluator:
@@ -55,7 +55,7 @@ class CaseEvaluator:
         start = self.evaluations
         self.evaluations += len(case_data)
         if self.mode == "batch":
-            from ..analytic.batch import evaluate_batch
+            from drumflow.models.analytic.batch import evaluate_batch
 
             results: list[dict[str, Any] | None] = [None] * len(case_data)
             cases, where = [], []
@@ -68,7 +68,7 @@ class CaseEvaluator:
             for i, metrics in zip(where, evaluate_batch(cases)):
                 results[i] = metrics
             return results
-        from .execute import run_point
+        from drumflow.sweep.execute import run_point
 
         futures = []
         for i, data in enumerate(case_data):

@@ -18,9 +18,9 @@ import os
 from pathlib import Path
 from typing import Any, Callable
 
-from ..case import CaseError, build_case
-from ..io.results import write_json
-from .spec import Point, Sweep, apply_overrides
+from drumflow.case import CaseError, build_case
+from drumflow.core.files import write_json
+from drumflow.sweep.spec import Point, Sweep, apply_overrides
 
 STATUS_FILE = "status.json"
 
@@ -43,7 +43,7 @@ def read_status(directory: Path) -> dict[str, Any] | None:
 def run_point(base_data: dict[str, Any], point: Point, directory: str, point_figures: bool) -> dict[str, Any]:
     """Run one point as an ordinary run and record its status; never raises for the point's own
     failure (the record says ``failed`` with the message)."""
-    from .. import api
+    from drumflow import api
 
     directory = Path(directory)
     record: dict[str, Any] = {"point": point.point_id, "overrides": point.overrides}
@@ -129,7 +129,7 @@ def run_points(
 
 def run_batch(sweep: Sweep) -> list[dict[str, Any]]:
     """All points in one vectorised evaluation (models with a batch evaluator: analytic)."""
-    from ..analytic.batch import evaluate_batch
+    from drumflow.models.analytic.batch import evaluate_batch
 
     records: list[dict[str, Any]] = [None] * len(sweep.points)  # type: ignore[list-item]
     valid_index, valid_cases = [], []

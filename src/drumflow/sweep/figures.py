@@ -1,6 +1,6 @@
 """The figures a sweep user looks for first: each metric against each axis, and the regime map
 (Froude number against fill) coloured by the regime each point gave, with the analytic boundaries of
-:func:`drumflow.analytic.regimes.regime_boundaries` drawn over it."""
+:func:`drumflow.models.analytic.regimes.regime_boundaries` drawn over it."""
 
 from __future__ import annotations
 
@@ -9,9 +9,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..analytic import regimes
-from ..report.figures import new_figure, save_figure
-from ..report.regime_map import REGIME_COLOURS
+from drumflow.models.analytic import regimes
+from drumflow.report.figures import new_figure, save_figure
+from drumflow.report.regime_map import REGIME_COLOURS
 
 #: metrics drawn against each axis, when the sweep has them
 METRICS_DRAWN = ("angle_of_repose_deg", "flowing_depth_m", "surface_velocity_max_m_s", "froude", "froude_modified")

@@ -9,8 +9,8 @@ from typing import Any
 
 import numpy as np
 
-from ..io.results import atomic_path, write_netcdf
-from .spec import Sweep
+from drumflow.core.files import atomic_path, write_netcdf
+from drumflow.sweep.spec import Sweep
 
 
 def flatten_metrics(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]:

@@ -1,0 +1,228 @@
+"""``[model.continuum]`` of a case file: the closure names and their parameters, validated.
+
+Every field has a default, bounds and a description; unknown keys are errors (``extra="forbid"``).
+A field left ``None`` takes the material's value when the closures are built
+(:func:`.registry.build_closures`): ``inertial_number_i0``, ``restitution_coefficient``,
+``internal_friction_angle_deg``, ``wall_friction``, ``wall_restitution``. ``frictional = None``
+resolves to ``"schaeffer"`` with kinetic theory and ``"none"`` with mu(I), and is written back
+resolved. Angles are in degrees here; they become radians only in :mod:`.angles`.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class ContinuumSettings(BaseModel):
+    """Settings of the ``continuum`` model (closures, mesh, time stepping, output)."""
+
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+
+    # --- closure choices -------------------------------------------------------------------
+    drag: Literal["gidaspow", "gidaspow_blended", "schiller_naumann", "none"] = Field(
+        "gidaspow", description="interphase drag: Gidaspow (004 eq 9), its blended form, Schiller-Naumann, none"
+    )
+    solid_stress: Literal["mu_i", "kinetic_theory"] = Field(
+        "mu_i", description="solid stress: mu(I) (001 eqs 11-14) or kinetic theory (002 eqs 6-17, 004 eqs 8-18)"
+    )
+    frictional: Literal["schaeffer", "johnson_jackson", "linear", "none"] | None = Field(
+        None,
+        description="frictional stress added to the solid stress (002 eqs 29-32); "
+        "default: schaeffer with kinetic_theory, none with mu_i",
+    )
+    wall: Literal["no_slip", "johnson_jackson"] = Field(
+        "no_slip", description="solid wall condition: no-slip rotating wall, or Johnson-Jackson partial slip (002 eq 33)"
+    )
+    granular_temperature: Literal["transport", "algebraic"] = Field(
+        "transport", description="kinetic theory: transport equation (002 eq 14) or its algebraic (local-equilibrium) form"
+    )
+
+    # --- mu(I) --------------------------------------------------------------------------------
+    inertial_number_i0: float | None = Field(
+        None, gt=0, le=10, description="I0 of mu(I) (001 eq 14); default: the material's (0.279, Jop et al. 2006)"
+    )
+    pressure_model: Literal["eq11", "eq11_shear"] = Field(
+        "eq11_shear",
+        description="mu(I) solid pressure: 001 eq 11 alone, or eq 11 + the shear-induced pressure of a dilatancy law",
+    )
+    phi_min_eq11: float = Field(0.57, gt=0, lt=1, description="phi_min of 001 eq 11 [-]")
+    phi_max_eq11: float = Field(0.635, gt=0, lt=1, description="phi_max of 001 eq 11 [-]")
+    e_r_pa: float = Field(
+        0.05, gt=0,
+        description="E_r of 001 eq 11 [Pa]: 0.05 Pa (a bed at rest packs at 0.60-0.61, 001 measured 0.618); the "
+        "printed 0.05 GPa (5e7) keeps every bed at 0.5702 and needs solid_pressure_coupling = 'explicit' "
+        "(docs/models.md)",
+    )
+    eq11_exponent_0: float = Field(3.0, gt=0, description="eta_0 of 001 eq 11 [-]")
+    eq11_exponent_1: float = Field(5.0, gt=0, description="eta_1 of 001 eq 11 [-]")
+    dilatancy_b: float = Field(
+        0.31, gt=0, le=10, description="b of the dilatancy law phi(I) = phi_c / (1 + b I) [-] (unverified default)"
+    )
+    dilatancy_phi_c: float | None = Field(
+        None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_max_eq11"
+    )
+    shear_rate_reg_per_s: float = Field(
+        1e-3, ge=0, le=10, description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) [1/s]"
+    )
+    shear_pressure_relaxation_time_s: float | None = Field(
+        None, ge=0, le=1,
+        description="time [s] over which eq11_shear's shear-induced pressure follows the shear rate "
+        "(d gamma_p/dt = (gamma_dot - gamma_p)/tau; the same steady state); default sqrt(d/g)/4 (3.6 ms for 2 mm "
+        "beads); 0: the shear rate of the step, which oscillates step to step in the packed bed from "
+        "acoustic_courant_implicit 5 on (docs/models.md)",
+    )
+    viscosity_max_pa_s: float | None = Field(
+        None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"
+    )
+
+    # --- kinetic theory ---------------------------------------------------------------------------
+    packing_limit: float = Field(
+        0.635, gt=0.3, lt=0.75, description="phi_max of the radial distribution g0 (004 eq 14) [-]"
+    )
+    restitution_coefficient: float | None = Field(
+        None, gt=0, le=1, description="particle-particle restitution e [-]; default: the material's"
+    )
+
+    # --- frictional ---------------------------------------------------------------------------
+    internal_friction_angle_deg: float | None = Field(
+        None, ge=1, lt=90, description="friction angle of Schaeffer / Johnson-Jackson [deg]; default: the material's"
+    )
+    frictional_pressure_law: Literal["johnson_jackson", "schaeffer", "none"] = Field(
+        "johnson_jackson", description="frictional pressure: 002 eq 31, OpenFOAM's Schaeffer 1e24 (phi - phi_min)^10, none"
+    )
+    phi_min_friction: float = Field(0.5, gt=0, lt=1, description="phi_min_fr of 002 eq 31 [-]")
+    jj_fr_pa: float = Field(0.05, ge=0, description="Fr of 002 eq 31 [Pa] (OpenFOAM default 0.05)")
+    jj_n: float = Field(2.0, gt=0, description="exponent n of 002 eq 31 [-]")
+    jj_p: float = Field(5.0, gt=0, description="exponent p of 002 eq 31 [-]")
+    schaeffer_viscosity_pressure: Literal["total", "frictional"] = Field(
+        "total", description="pressure in Schaeffer's viscosity: total p_s (004 eq 19) or frictional only (OpenFOAM)"
+    )
+    jj_viscosity_form: Literal["plastic", "openfoam"] = Field(
+        "plastic", description="002 eq 30: plastic |tau| = p_fr sin(phi), or OpenFOAM's eta = 0.5 s p_fr sin(phi)"
+    )
+    linear_epsilon_s: float | None = Field(
+        None, gt=0, description="epsilon of 002 eq 32 [s]; required when frictional = linear"
+    )
+
+    # --- walls ----------------------------------------------------------------------------------
+    end_walls: Literal["coulomb", "none"] = Field(
+        "coulomb",
+        description="friction of the drum's flat end walls on the cross-section (Jop et al. 2005 side-wall "
+        "term, docs/models.md): coulomb, or none (an infinitely long drum)",
+    )
+    end_wall_friction: float | None = Field(
+        None, ge=0, le=5, description="grain-end-wall friction coefficient [-]; default: the material's wall_friction"
+    )
+    specularity: float = Field(0.1, ge=0, le=1, description="specularity coefficient of 002 eq 33 [-]")
+    wall_friction: float | None = Field(
+        None, ge=0, le=5, description="particle-wall friction tan(delta) of 002 eq 33 [-]; default: the material's"
+    )
+    wall_restitution: float | None = Field(
+        None, gt=0, le=1, description="particle-wall restitution e_w [-]; default: the particle-particle e"
+    )
+
+    # --- mesh, time, output ---------------------------------------------------------------------
+    cell_size_over_radius: float = Field(
+        1.0 / 37.5, gt=0, le=0.5, description="mesh size l/R (001's converged mesh: 1/37.5)"
+    )
+    cut_cell_merge_alpha: float | None = Field(
+        None, ge=0, lt=0.5,
+        description="cut cells below this volume fraction share the solid fraction of their widest neighbour "
+        "(cell merging of the phi advection; 0: none); default 0.01 with kinetic_theory (whose soft pressure "
+        "lets its own unbalanced face fluxes pack a wall sliver), 0 with mu_i (eq 11 holds the slivers; merged, "
+        "its 20 rpm bed at l/R 1/20 no longer settles); docs/models.md",
+    )
+    solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
+        "implicit",
+        description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
+        "limit) or explicit (c dt/h < 0.5; the stable choice for a very stiff E_r such as the printed 5e7 Pa)",
+    )
+    stress_solve: Literal["segregated", "coupled"] = Field(
+        "segregated",
+        description="implicit solid stress: u and v on one SPD matrix (4/3 eta Laplacian) with the cross terms lagged "
+        "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
+        "Johnson-Jackson wall always uses the coupled one",
+    )
+    acoustic_courant_implicit: float | None = Field(
+        None, gt=0, le=8,
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling, after the start-up; "
+        "default 6 with kinetic_theory (its rolling beds keep their angles within 0.07 deg of factor 4), 8 with mu_i "
+        "(at 001's mesh the same angles as at 4, within 0.02 deg, with the relaxed shear rate of its "
+        "shear-induced pressure); docs/models.md",
+    )
+    acoustic_courant_start_up: float | None = Field(
+        None, gt=0, le=8,
+        description="c dt/h during the first start_up_s of simulated time; default 4 with kinetic_theory (with its 2 "
+        "implicit_pressure_iterations: linearised, or at 6, 004's drum bursts from rest and slumps), the "
+        "acoustic_courant_implicit with mu_i; docs/models.md",
+    )
+    start_up_s: float = Field(
+        0.5, ge=0, le=1e4, description="simulated time [s] from t = 0 with acoustic_courant_start_up"
+    )
+    implicit_pressure_iterations: int | None = Field(
+        None, ge=1, le=5,
+        description="solves of the implicit solid pressure a step: 1 the linearised one, more Picard iterations on the "
+        "secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression); "
+        "default 2 with kinetic_theory, 1 with mu_i (the same angles with 2 at acoustic_courant_implicit 4); "
+        "docs/models.md",
+    )
+    max_time_step_s: float | None = Field(
+        None, gt=0, le=0.01,
+        description="largest time step [s]; default 2.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh "
+        "their rolling steps are set by the pressure waves below that, 2.2e-3 and 1.6-1.7e-3 s; the coarse default "
+        "case steps at mu_i's 2e-3, 0.15 deg below its angle at 1e-3); docs/models.md",
+    )
+    courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
+    duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
+    output_interval_s: float = Field(0.1, gt=0, description="interval between written fields [s]")
+    initial_motion: Literal["rest", "rigid"] = Field(
+        "rest", description="initial bed: at rest with the wall turning, or turning with the drum as a solid body"
+    )
+
+    # --- run control (the runner, drumflow.models.continuum.model) ----------------------------------------
+    progress: bool = Field(True, description="show a progress bar on stderr")
+    checkpoint_interval_s: float = Field(1.0, gt=0, le=1e5, description="checkpoints every [s] of simulated time")
+    resume: bool = Field(False, description="continue from the last checkpoint in the result folder")
+    threads: int | None = Field(
+        None, ge=1, le=1024, description="Numba threads; absent = all (the solver's kernels are serial so far)"
+    )
+    steady_window_s: float = Field(
+        1.0, gt=0, le=1e4, description="steady state: window over which angle and kinetic energy must settle [s]"
+    )
+    steady_angle_tol_deg: float = Field(
+        0.5, gt=0, le=45, description="steady state: largest change of the surface angle over the window [deg]"
+    )
+    steady_ke_tol: float = Field(
+        0.05, gt=0, lt=1, description="steady state: largest relative change of the solids' kinetic energy over the window"
+    )
+    stop_at_steady: bool = Field(False, description="stop once steady, after steady_settle_s more")
+    steady_settle_s: float = Field(
+        1.0, ge=0, le=1e4, description="with stop_at_steady: simulated time run on after steady state is detected [s]"
+    )
+    guard_speed_factor: float = Field(
+        10.0, gt=1, le=1e4,
+        description="guard: stop when a solid speed exceeds this times (omega R + sqrt(4 g R)) [-]",
+    )
+    guard_mass_drift: float = Field(
+        1e-6, gt=0, le=1, description="guard: stop when the solid mass drifts by more than this (relative)"
+    )
+
+    @model_validator(mode="after")
+    def _check(self) -> "ContinuumSettings":
+        if self.frictional is None:
+            self.frictional = "schaeffer" if self.solid_stress == "kinetic_theory" else "none"
+        if self.frictional == "linear" and self.linear_epsilon_s is None:
+            raise ValueError("frictional = 'linear' needs linear_epsilon_s [s] (002 eq 32 gives no value)")
+        if not self.phi_min_eq11 < self.phi_max_eq11:
+            raise ValueError(f"phi_min_eq11 ({self.phi_min_eq11}) must be below phi_max_eq11 ({self.phi_max_eq11})")
+        if not self.phi_min_friction < self.packing_limit:
+            raise ValueError(
+                f"phi_min_friction ({self.phi_min_friction}) must be below packing_limit ({self.packing_limit})"
+            )
+        if self.output_interval_s > self.duration_s:
+            raise ValueError(
+                f"output_interval_s ({self.output_interval_s}) exceeds duration_s ({self.duration_s})"
+            )
+        return self

@@ -1,0 +1,387 @@
+"""The case description: one schema for every model.
+
+A case has six sections -- ``[drum]``, ``[material]``, ``[fluid]``, ``[operation]``, ``[model]``,
+``[output]`` -- read from TOML, validated before any work and written back *resolved*: every default
+filled in, the library material expanded field by field, so that the ``case.toml`` of a result folder
+says exactly what ran and reads back to the same case.
+
+SI units throughout; angles in degrees and speeds in rpm where a person types them (the field name
+says so: ``speed_rpm``, ``lifting_angle_deg``); the properties this module adds (``omega_rad_s``,
+``lifting_angle_rad``...) give the SI/radian values the models use.
+
+Validation messages are one line each and name the field, the value and what is allowed; unknown keys
+are errors (with the closest allowed key suggested); an unknown material or fluid name suggests the
+closest library names.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
+
+from drumflow.case import materials as lib
+from drumflow.case.continuum import ContinuumSettings  # lazy packages: no numba import
+from drumflow.case.dem import DemSettings
+from drumflow.core.registry import model_kinds
+
+
+
+#: the densest packing of equal spheres, pi / (3 sqrt 2) (Kepler; Hales 2005)
+DENSEST_PACKING = math.pi / (3.0 * math.sqrt(2.0))
+#: largest particle diameter as a fraction of the drum diameter
+MAX_PARTICLE_TO_DRUM_DIAMETER = 0.1
+STANDARD_GRAVITY = 9.80665
+
+
+class CaseError(ValueError):
+    """A case that cannot run: the message is one line naming field, value and what is allowed."""
+
+
+class _Section(BaseModel):
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+
+
+class Drum(_Section):
+    """The drum: a horizontal cylinder turning about its axis (z)."""
+
+    radius_m: float = Field(0.075, gt=0, description="inner radius R of the drum [m]")
+    length_m: float = Field(0.030, gt=0, description="axial length of the drum [m]")
+    end_walls: Literal["rotating", "static", "periodic"] = Field(
+        "rotating",
+        description="end walls turning with the drum, held still, or a periodic axial direction",
+    )
+
+
+def _material_fields() -> list[str]:
+    return [name for name in lib.field_names(lib.Material) if name not in ("name", "notes")]
+
+
+def _with_library_values(data: Any, section: str, default_name: str, lookup, keys) -> dict[str, Any]:
+    """Section data with every key of ``keys`` it does not set taken from the library entry it
+    names (``lookup(name)``), and the name normalised."""
+    data = dict(data or {})
+    name = data.get("name", default_name)
+    if not isinstance(name, str):
+        raise ValueError(f"{section}.name = {name!r}: must be a library {section} name (text)")
+    base = lookup(name)
+    data["name"] = base.name
+    for key in keys:
+        if key not in data:
+            data[key] = getattr(base, key)
+    return data
+
+
+class MaterialSection(_Section):
+    """The granular material: a library name and any field overridden. Absent fields take the
+    library value of ``name`` (see :mod:`drumflow.case.materials`)."""
+
+    name: str = Field("glass", description=f"library material: {', '.join(lib.MATERIALS)}")
+    particle_diameter_m: float = Field(gt=0, description="grain diameter d [m]")
+    particle_density_kg_m3: float = Field(gt=0, description="grain density rho_s [kg/m3]")
+    packing_fraction: float = Field(
+        gt=0,
+        le=DENSEST_PACKING,
+        description=f"bulk solid fraction at rest, at most the densest packing {DENSEST_PACKING:.4f}",
+    )
+    mu_s: float = Field(gt=0, description="mu(I) static limit, tan(theta_stop) (001 eq 14)")
+    mu_d: float = Field(gt=0, description="mu(I) dynamic limit, tan(theta_start) > mu_s (001 eq 14)")
+    inertial_number_i0: float = Field(gt=0, description="I0 of mu(I) (Jop et al. 2006: 0.279)")
+    internal_friction_angle_deg: float = Field(
+        gt=0,
+        lt=90,
+        description="angle of internal friction phi [deg]; default atan((mu_s+mu_d)/2) (001 theta_ave)",
+    )
+    restitution_coefficient: float = Field(gt=0, le=1, description="normal restitution e, in (0, 1]")
+    sliding_friction: float = Field(ge=0, description="particle-particle Coulomb friction")
+    wall_friction: float = Field(ge=0, description="particle-wall Coulomb friction")
+    rolling_friction: float = Field(ge=0, description="rolling-resistance coefficient")
+    youngs_modulus_pa: float = Field(gt=0, description="Young's modulus for Hertz contacts [Pa]")
+    poisson_ratio: float = Field(gt=-1, lt=0.5, description="Poisson's ratio, in (-1, 0.5)")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_from_library(cls, data: Any) -> Any:
+        data = _with_library_values(data, "material", "glass", lib.get_material, _material_fields())
+        if data.get("internal_friction_angle_deg") is None:
+            try:
+                mean_mu = 0.5 * (float(data["mu_s"]) + float(data["mu_d"]))
+                data["internal_friction_angle_deg"] = math.degrees(math.atan(mean_mu))
+            except (TypeError, ValueError):
+                pass  # mu_s / mu_d themselves are reported
+        return data
+
+    @model_validator(mode="after")
+    def _mu_order(self) -> "MaterialSection":
+        if not self.mu_d > self.mu_s:
+            raise ValueError(
+                f"material.mu_d = {self.mu_d!r}: must be greater than mu_s = {self.mu_s!r} "
+                "(mu_d = tan theta_start > mu_s = tan theta_stop, 001 eq 14)"
+            )
+        return self
+
+    def to_material(self) -> lib.Material:
+        """The :class:`drumflow.case.materials.Material` this section describes."""
+        return lib.Material(**self.model_dump())
+
+    @property
+    def internal_friction_angle_rad(self) -> float:
+        return math.radians(self.internal_friction_angle_deg)
+
+    @property
+    def bulk_density_kg_m3(self) -> float:
+        return self.particle_density_kg_m3 * self.packing_fraction
+
+
+class FluidSection(_Section):
+    """The ambient fluid filling the drum's pores: air for dry runs, water for submerged ones."""
+
+    name: str = Field("air", description=f"library fluid: {', '.join(lib.FLUIDS)}")
+    density_kg_m3: float = Field(gt=0, description="fluid density rho_f [kg/m3]")
+    viscosity_pa_s: float = Field(gt=0, description="dynamic viscosity [Pa s]")
+
+    @model_validator(mode="before")
+    @classmethod
+    def _fill_from_library(cls, data: Any) -> Any:
+        return _with_library_values(data, "fluid", "air", lib.get_fluid, ("density_kg_m3", "viscosity_pa_s"))
+
+
+class Operation(_Section):
+    """How the drum is run."""
+
+    speed_rpm: float = Field(10.0, gt=0, description="rotation speed [rpm], counter-clockwise seen from +z")
+    fill: float = Field(0.25, gt=0, lt=1, description="bulk fill degree at rest (000 kappa, 003 J), in (0, 1)")
+    gravity_m_s2: float = Field(STANDARD_GRAVITY, gt=0, description="gravitational acceleration [m/s2]")
+
+    @property
+    def omega_rad_s(self) -> float:
+        """Angular speed omega [rad/s]."""
+        return self.speed_rpm * 2.0 * math.pi / 60.0
+
+
+class LayerSectionInput(_Section):
+    """A normal cross-section of the sliding layer (000 step 19): base radius R03, thickness h and
+    inclination alpha3 of its supporting surface."""
+
+    radius_m: float = Field(gt=0, description="radial coordinate R03 of the section's base O3 [m]")
+    thickness_m: float = Field(gt=0, description="layer thickness h at the section [m]")
+    angle_deg: float = Field(gt=0, lt=90, description="inclination alpha3 of the layer's support [deg]")
+
+    @property
+    def angle_rad(self) -> float:
+        return math.radians(self.angle_deg)
+
+
+class AnalyticSettings(_Section):
+    """Inputs of the three-zone pattern (000) that the paper measured on photographs. Absent ones are
+    estimated from the 001 scalings and marked as estimated in the result."""
+
+    lifting_angle_deg: float | None = Field(
+        None, gt=-90, lt=90, description="lifting angle alpha_l: elevation of point A [deg]; absent = estimated"
+    )
+    sections: list[LayerSectionInput] | None = Field(
+        None, description="sliding-layer sections [[model.analytic.sections]]; absent = estimated"
+    )
+    estimated_sections: int = Field(3, ge=1, le=20, description="number of sections when estimated")
+
+
+class ModelSection(_Section):
+    """Which model runs the case, and its settings. The settings table of the chosen simulation
+    model (``[model.dem]``, ``[model.continuum]``) is filled in with its defaults when the case names that model."""
+
+    kind: str = Field("analytic", description="model: " + ", ".join(model_kinds()))
+    analytic: AnalyticSettings = Field(default_factory=AnalyticSettings)
+    dem: DemSettings | None = Field(None, description="DEM settings [model.dem]; defaults when kind = 'dem'")
+    continuum: ContinuumSettings | None = Field(
+        None, description="continuum settings [model.continuum]; defaults when kind = 'continuum'"
+    )
+
+    @model_validator(mode="after")
+    def _settings_of_the_chosen_model(self) -> "ModelSection":
+        if self.kind == "dem" and self.dem is None:
+            self.dem = DemSettings()
+        if self.kind == "continuum" and self.continuum is None:
+            self.continuum = ContinuumSettings()
+        return self
+
+    @field_validator("kind")
+    @classmethod
+    def _known_kind(cls, value: str) -> str:
+        if value not in model_kinds():
+            close = difflib.get_close_matches(value, model_kinds(), n=1)
+            hint = f"; did you mean {close[0]!r}?" if close else ""
+            raise ValueError(f"must be one of {', '.join(model_kinds())}{hint}")
+        return value
+
+
+class Output(_Section):
+    """Where and what a run writes."""
+
+    directory: str = Field("drumflow-results", description="result folder (the --out option overrides it)")
+    figures: bool = Field(True, description="write PNG figures")
+    dpi: int = Field(150, ge=50, le=600, description="figure resolution [dots per inch]")
+
+
+class Case(_Section):
+    """A drum, a material, a fluid, an operation, a model and an output: one run."""
+
+    drum: Drum = Field(default_factory=Drum)
+    material: MaterialSection = Field(default_factory=MaterialSection)
+    fluid: FluidSection = Field(default_factory=FluidSection)
+    operation: Operation = Field(default_factory=Operation)
+    model: ModelSection = Field(default_factory=ModelSection)
+    output: Output = Field(default_factory=Output)
+
+    @model_validator(mode="after")
+    def _consistent(self) -> "Case":
+        d = self.material.particle_diameter_m
+        drum_diameter = 2.0 * self.drum.radius_m
+        if d > MAX_PARTICLE_TO_DRUM_DIAMETER * drum_diameter:
+            raise ValueError(
+                f"material.particle_diameter_m = {d!r}: must be at most "
+                f"{MAX_PARTICLE_TO_DRUM_DIAMETER:g} of the drum diameter "
+                f"({MAX_PARTICLE_TO_DRUM_DIAMETER * drum_diameter:g} m for drum.radius_m = {self.drum.radius_m!r})"
+            )
+        if self.fluid.density_kg_m3 >= self.material.particle_density_kg_m3:
+            raise ValueError(
+                f"fluid.density_kg_m3 = {self.fluid.density_kg_m3!r}: must be below the particle density "
+                f"material.particle_density_kg_m3 = {self.material.particle_density_kg_m3!r} "
+                "(grains lighter than the fluid float; no bed forms)"
+            )
+        for i, section in enumerate(self.model.analytic.sections or []):
+            if section.radius_m >= self.drum.radius_m:
+                raise ValueError(
+                    f"model.analytic.sections[{i}].radius_m = {section.radius_m!r}: must be below "
+                    f"drum.radius_m = {self.drum.radius_m!r}"
+                )
+        return self
+
+    # ------------------------------------------------------------------ conversions
+    def to_dict(self) -> dict[str, Any]:
+        """The resolved case as plain data (absent optional inputs left out), ready for TOML."""
+        return self.model_dump(mode="json", exclude_none=True)
+
+    def to_toml(self) -> str:
+        """The resolved case as TOML text; :func:`load_case_text` of it gives this case back."""
+        import tomli_w
+
+        header = "# drumflow case, resolved: every default filled in (SI units; angles in deg, speed in rpm)\n"
+        return header + tomli_w.dumps(self.to_dict())
+
+
+# ---------------------------------------------------------------------- loading and errors
+def _suggest_key(loc: tuple, bad_key: str) -> str:
+    target: Any = Case
+    for part in loc:
+        if isinstance(part, int):
+            continue
+        annotation = target.model_fields[part].annotation if hasattr(target, "model_fields") else None
+        target = _section_type(annotation)
+        if target is None:
+            return ""
+    if not hasattr(target, "model_fields"):
+        return ""
+    allowed = list(target.model_fields)
+    close = difflib.get_close_matches(bad_key, allowed, n=1)
+    hint = f"did you mean {close[0]!r}? " if close else ""
+    return f"{hint}allowed keys: {', '.join(allowed)}"
+
+
+def _section_type(annotation: Any) -> Any:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in getattr(annotation, "__args__", ()):
+        found = _section_type(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _format_error(err: dict) -> str:
+    loc = tuple(err.get("loc", ()))
+    path = ".".join(f"[{p}]" if isinstance(p, int) else str(p) for p in loc).replace(".[", "[")
+    msg = err.get("msg", "")
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, ") :]
+    if err.get("type") == "extra_forbidden":
+        parent, key = loc[:-1], str(loc[-1])
+        return f"{path}: unknown key; {_suggest_key(parent, key)}".rstrip("; ")
+    if err.get("type") == "missing":
+        return f"{path}: required field missing"
+    # messages raised by our own validators already name field and value
+    if msg.startswith(("material.", "fluid.", "drum.", "operation.", "model.", "output.", "unknown ")):
+        return msg
+    value = err.get("input")
+    shown = repr(value) if not isinstance(value, dict) else "{...}"
+    return f"{path} = {shown}: {msg[0].lower() + msg[1:] if msg else 'invalid'}"
+
+
+def case_error_from(exc: ValidationError) -> CaseError:
+    """One :class:`CaseError` with every problem of a pydantic ``ValidationError`` on one line."""
+    messages = [_format_error(e) for e in exc.errors(include_url=False)]
+    return CaseError("; ".join(dict.fromkeys(messages)))
+
+
+def build_case(data: dict[str, Any] | None = None) -> Case:
+    """Validate plain data (as read from TOML) into a resolved :class:`Case`, or raise
+    :class:`CaseError` with a one-line message."""
+    try:
+        return Case.model_validate(data or {})
+    except ValidationError as exc:
+        raise case_error_from(exc) from None
+    except lib.UnknownNameError as exc:  # raised inside a 'before' validator
+        raise CaseError(str(exc)) from None
+
+
+def read_toml(path: str | Path, what: str = "case file") -> dict[str, Any]:
+    """The data of a TOML file, or :class:`CaseError` naming the file when it is missing or is not
+    valid TOML (``what`` names the kind of file in the message)."""
+    path = Path(path)
+    if not path.is_file():
+        raise CaseError(f"{what} {str(path)!r} not found")
+    try:
+        return tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{path}: not valid TOML: {exc}") from None
+
+
+def load_case_text(text: str, source: str = "<text>") -> Case:
+    """Parse TOML text into a resolved :class:`Case`."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise CaseError(f"{source}: not valid TOML: {exc}") from None
+    return build_case(data)
+
+
+#: The built-in default case (``drumflow run`` without a case file): the 75 mm glass-bead drum of
+#: 001 at 10 rpm, fill 0.25, dry, on the continuum model with a coarse mesh (l/R = 1/15 instead of
+#: 001's converged 1/37.5, so that it finishes in about a minute), stopped half a second after the
+#: surface angle and kinetic energy become steady. A case FILE without ``[model]`` runs the
+#: analytic model (the schema's default kind).
+DEFAULT_CASE: dict = {
+    "model": {
+        "kind": "continuum",
+        "continuum": {"cell_size_over_radius": 1.0 / 15.0, "duration_s": 4.0, "stop_at_steady": True,
+                      "steady_settle_s": 0.5},
+    },
+}
+
+
+def load_case(path: str | Path | None = None) -> Case:
+    """Read and validate a case file; with no path, the built-in default case
+    (:data:`DEFAULT_CASE`)."""
+    if path is None:
+        return default_case()
+    return build_case(read_toml(path))
+
+
+def default_case() -> Case:
+    """The built-in default case (:data:`DEFAULT_CASE`)."""
+    import copy
+
+    return build_case(copy.deepcopy(DEFAULT_CASE))

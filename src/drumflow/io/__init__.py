@@ -1,1 +1,0 @@
-"""Readers and writers: case files, result folders, NetCDF."""

@@ -1,0 +1,269 @@
+"""Measurement of end-view photographs of a drum.
+
+1. Drum circle (when not given): edges are the pixels whose smoothed gradient magnitude (Gaussian
+   sigma 1.5 px, Sobel) is in the top 3 %; a RANSAC circle fit (circles through random edge triples,
+   radius at least a quarter of the smaller image side, scored by the edge pixels within 2 px of
+   them) keeps the circle with most support, refined by an algebraic least-squares (Kasa) fit of its
+   inliers. The drum's rim (and the bed's contact with the wall) is the longest circular edge; of a
+   rim's two concentric edges the inner one (the inside wall) is kept: the innermost concentric
+   edge circle holding at least 40 % of the best circle's edge pixels.
+2. Bed segmentation: inside the circle (shrunk by 3 % to leave the rim out) the grey levels are split
+   by Otsu's threshold; the bed is the class that holds the bottom of the drum.
+3. Surface: the bed mask is averaged over a Gaussian of 2 px and, per pixel column, the highest
+   point where it crosses 1/2 is the surface (as for particles: the half-value contour); heights are
+   converted to metres with the drum radius (given in metres, or in units of R when unknown).
+4. Angles: the same mid-chord fit, maximum local angle and S-index as for particles
+   (:mod:`drumflow.measure.surface`); over a series of frames, the mean and its standard error.
+
+Photographs are assumed to look along the drum axis from +z (so that positive omega, counter-
+clockwise, lifts the bed on the image's right); pass ``mirror=True`` for a view from -z.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Optional
+
+import numpy as np
+from scipy import ndimage
+
+from drumflow.measure.surface import autocorrelation_n_eff, fit_chord, max_local_angle, s_shape_index_deg
+
+
+@dataclass(frozen=True)
+class Circle:
+    cx: float  # column [px]
+    cy: float  # row [px]
+    r: float  # [px]
+
+
+def _kasa(x: np.ndarray, y: np.ndarray) -> Circle:
+    A = np.column_stack([x, y, np.ones_like(x)])
+    b = x * x + y * y
+    c, *_ = np.linalg.lstsq(A, b, rcond=None)
+    cx, cy = 0.5 * c[0], 0.5 * c[1]
+    return Circle(float(cx), float(cy), float(math.sqrt(c[2] + cx * cx + cy * cy)))
+
+
+def find_drum_circle(grey: np.ndarray, seed: int = 0, trials: int = 3000) -> Circle:
+    """The drum's circle in an end-view image (module docstring, step 1); ValueError if none."""
+    g = ndimage.gaussian_filter(grey, 1.5)
+    mag = np.hypot(ndimage.sobel(g, 0), ndimage.sobel(g, 1))
+    thr = np.quantile(mag, 0.97)
+    rows, cols = np.nonzero(mag >= thr)
+    if len(rows) < 20:
+        raise ValueError("image has too few edges to find the drum circle: give the circle (centre, radius in px)")
+    rng = np.random.default_rng(seed)
+    pts = np.column_stack([cols, rows]).astype(np.float64)
+    sub = pts[rng.choice(len(pts), min(len(pts), 3000), replace=False)]
+    tri = pts[rng.integers(0, len(pts), (trials, 3))]
+    (x1, y1), (x2, y2), (x3, y3) = tri[:, 0].T, tri[:, 1].T, tri[:, 2].T
+    den = 2 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
+    ok = np.abs(den) > 1e-9
+    s1, s2, s3 = x1 * x1 + y1 * y1, x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / den
+        uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / den
+    rr = np.hypot(x1 - ux, y1 - uy)
+    rmin = 0.25 * min(grey.shape)
+    ok &= (rr > rmin) & (rr < 0.75 * max(grey.shape)) & np.isfinite(rr)
+    if not ok.any():
+        raise ValueError("no drum circle found in the image: give the circle (centre, radius in px)")
+    ux, uy, rr = ux[ok], uy[ok], rr[ok]
+    best, best_score = 0, -1
+    for k0 in range(0, len(rr), 500):
+        dist = np.abs(np.hypot(sub[None, :, 0] - ux[k0:k0 + 500, None], sub[None, :, 1] - uy[k0:k0 + 500, None]) - rr[k0:k0 + 500, None])
+        score = (dist < 2.0).sum(axis=1)
+        k = int(np.argmax(score))
+        if score[k] > best_score:
+            best, best_score = k0 + k, int(score[k])
+    c = Circle(float(ux[best]), float(uy[best]), float(rr[best]))
+    for _ in range(3):
+        d = np.abs(np.hypot(pts[:, 0] - c.cx, pts[:, 1] - c.cy) - c.r)
+        inl = pts[d < 3.0]
+        if len(inl) < 10:
+            break
+        c = _kasa(inl[:, 0], inl[:, 1])
+    # a drum wall seen end-on has two concentric edges (inside and outside of the rim): the inner
+    # wall is the innermost concentric edge circle with at least 40 % of the best one's support
+    dist = np.hypot(pts[:, 0] - c.cx, pts[:, 1] - c.cy)
+    bins = np.arange(0.8 * c.r, c.r + 3.0, 1.0)
+    hist, edges = np.histogram(dist, bins=bins)
+    hist = np.convolve(hist, np.ones(3), mode="same")
+    strong = np.nonzero(hist >= 0.4 * hist.max())[0]
+    if len(strong):
+        k = int(strong[0])
+        # the local maximum of that first strong group
+        while k + 1 < len(hist) and hist[k + 1] >= hist[k]:
+            k += 1
+        r_in = 0.5 * (edges[k] + edges[k + 1])
+        if r_in < c.r - 2.0:
+            sel = np.abs(dist - r_in) < 2.0
+            inner = _kasa(pts[sel, 0], pts[sel, 1])
+            c = inner if abs(inner.r - r_in) < 3.0 else Circle(c.cx, c.cy, float(r_in))
+    return c
+
+
+def otsu_threshold(values: np.ndarray, bins: int = 256) -> float:
+    """Otsu's threshold: the level maximising the between-class variance of a histogram."""
+    hist, edges = np.histogram(values, bins=bins)
+    mids = 0.5 * (edges[1:] + edges[:-1])
+    w0 = np.cumsum(hist)
+    w1 = w0[-1] - w0
+    m0 = np.cumsum(hist * mids)
+    mt = m0[-1]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        between = (mt * w0 / w0[-1] - m0) ** 2 / (w0 * w1)
+    between = np.nan_to_num(between)
+    return float(mids[int(np.argmax(between[:-1]))])
+
+
+def bed_mask(grey: np.ndarray, circle: Circle) -> np.ndarray:
+    """Boolean bed mask inside the drum circle (module docstring, step 2)."""
+    H, W = grey.shape
+    yy, xx = np.mgrid[0:H, 0:W]
+    inside = np.hypot(xx - circle.cx, yy - circle.cy) < 0.97 * circle.r
+    t = otsu_threshold(grey[inside])
+    bright = grey > t
+    bottom = inside & (yy > circle.cy + 0.8 * circle.r)
+    bed_is_bright = bright[bottom].mean() > 0.5 if bottom.any() else True
+    return inside & (bright if bed_is_bright else ~bright)
+
+
+@dataclass(frozen=True)
+class ImageSurface:
+    x_m: np.ndarray
+    heights_m: np.ndarray
+    angle_fit_deg: float
+    angle_max_local_deg: float
+    s_index_deg: float
+    rises_towards_positive_x: bool
+
+
+def image_surface(grey: np.ndarray, circle: Circle, radius_m: float = 1.0, mirror: bool = False,
+                  particle_diameter_m: Optional[float] = None) -> Optional[ImageSurface]:
+    """Surface and angles of one image (module docstring, steps 2-4)."""
+    mask = bed_mask(grey, circle).astype(np.float64)
+    sm = ndimage.gaussian_filter(mask, 2.0)
+    scale = radius_m / circle.r  # m per px
+    H, W = grey.shape
+    cols = np.arange(W)
+    above = sm >= 0.5
+    has = above.any(axis=0)
+    top = np.argmax(above, axis=0)  # first row from the top with bed
+    # sub-pixel: interpolate between row top-1 and top
+    r0 = np.clip(top - 1, 0, H - 1)
+    a, b = sm[r0, cols], sm[top, cols]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        frac = np.where(b > a, (0.5 - a) / (b - a), 1.0)
+    row = r0 + np.clip(frac, 0, 1)
+    x = (cols - circle.cx) * scale
+    y = (circle.cy - row) * scale
+    if mirror:
+        x = -x
+    y = np.where(has, y, np.nan)
+    order = np.argsort(x)
+    x, y = x[order], y[order]
+    chord = fit_chord(x, y, radius_m)
+    if chord is None:
+        return None
+    d = particle_diameter_m if particle_diameter_m is not None else radius_m / 40.0
+    window = max(3.0 * d, chord.half_chord_m / 5.0)
+    return ImageSurface(x, y, math.degrees(chord.angle_rad), math.degrees(max_local_angle(x, y, chord, window)),
+                        s_shape_index_deg(x, y, chord), chord.slope > 0)
+
+
+def measure_images(series, geometry=None, case=None, out=None, dpi=None, circle: Optional[Circle] = None,
+                   mirror: bool = False) -> dict:
+    """Metrics of an :class:`~drumflow.measure.readers.image.ImageSeries` (SPEC keys the image gives:
+    angle of repose, regime from the surface shape; ``source_kind = "image"``)."""
+    from drumflow import __version__
+
+    radius_m = geometry.radius_m if geometry is not None else (case.drum.radius_m if case is not None and hasattr(case, "drum") else 1.0)
+    circles, surfs = [], []
+    for img in series.images:
+        c = circle or find_drum_circle(img)
+        circles.append(c)
+        s = image_surface(img, c, radius_m, mirror)
+        if s is not None:
+            surfs.append(s)
+    if not surfs:
+        raise ValueError("no bed surface found in the image(s): check the drum circle and the contrast")
+    fit = np.array([s.angle_fit_deg for s in surfs])
+    n_eff = autocorrelation_n_eff(fit)
+    m = {
+        "drumflow_version": __version__, "model": "measured", "source_kind": "image",
+        "angle_of_repose_deg": float(fit.mean()),
+        "angle_of_repose_fit_deg": float(fit.mean()),
+        "angle_of_repose_max_local_deg": float(np.mean([s.angle_max_local_deg for s in surfs])),
+        "angle_of_repose_frame_std_deg": float(fit.std(ddof=1)) if len(fit) > 1 else 0.0,
+        "angle_of_repose_stderr_deg": float(fit.std(ddof=1) / math.sqrt(n_eff)) if len(fit) > 1 else 0.0,
+        "surface_s_index_deg": float(np.mean([s.s_index_deg for s in surfs])),
+        "n_frames": len(series.images),
+        "drum_circle_px": {"cx": circles[0].cx, "cy": circles[0].cy, "r": circles[0].r},
+        "geometry": {"radius_m": radius_m, "units": "m" if radius_m != 1.0 or geometry is not None else "R"},
+    }
+    from drumflow.measure.surface import S_SHAPE_THRESHOLD_DEG
+
+    m["regime"] = "cascading" if m["surface_s_index_deg"] > S_SHAPE_THRESHOLD_DEG else "rolling"
+    m["regime_evidence"] = {"s_index_deg": m["surface_s_index_deg"], "from": "surface shape only"}
+    if out is not None and dpi is not None:
+        from drumflow.report.figures import new_figure, save_figure
+
+        fig = new_figure(6, 6)
+        ax = fig.add_subplot()
+        img = series.images[-1]
+        ax.imshow(img, cmap="gray")
+        c = circles[-1]
+        t = np.linspace(0, 2 * math.pi, 361)
+        ax.plot(c.cx + c.r * np.cos(t), c.cy + c.r * np.sin(t), color="tab:orange", lw=1)
+        s = surfs[-1]
+        sc = c.r / radius_m
+        xs = s.x_m * (-1 if mirror else 1)
+        ax.plot(c.cx + xs * sc, c.cy - s.heights_m * sc, color="tab:blue", lw=1,
+                label=f"surface, fit {s.angle_fit_deg:.2f} deg")
+        ax.legend(fontsize=7)
+        save_figure(fig, Path(out) / "figures" / "image_surface.png", dpi)
+        m["figures"] = ["image_surface"]
+    return m
+
+
+def render_end_view(frames, radius_m: float, size_px: int = 600, blur_px: float = 1.0, noise: float = 0.05,
+                    seed: int = 0, background: float = 0.35, interior: float = 0.08, rim: float = 0.95,
+                    grain: float = 0.8) -> tuple[np.ndarray, Circle]:
+    """A synthetic end-view photograph (seen from +z) of particle frame ``frames.frames[-1]``
+    (drum coordinates): grey background, dark empty drum, bright rim, grains as bright disks with
+    shading, Gaussian blur and noise. Returns the image in [0, 1] and the true circle."""
+    f = frames.frames[-1]
+    rng = np.random.default_rng(seed)
+    margin = 0.08
+    scale = (size_px * (1 - 2 * margin)) / (2 * radius_m * 1.04)
+    c = Circle(size_px / 2.0, size_px / 2.0, radius_m * scale)
+    yy, xx = np.mgrid[0:size_px, 0:size_px]
+    rpx = np.hypot(xx - c.cx, yy - c.cy)
+    img = np.full((size_px, size_px), background)
+    img[rpx < c.r] = interior
+    ring = (rpx >= c.r) & (rpx < c.r * 1.04)
+    img[ring] = rim
+    px = c.cx + f.position[:, 0] * scale
+    py = c.cy - f.position[:, 1] * scale
+    rad = f.radius * scale
+    rmax = int(math.ceil(rad.max()))
+    off = np.arange(-rmax, rmax + 1)
+    ox, oy = np.meshgrid(off, off)
+    ox, oy = ox.ravel(), oy.ravel()
+    shade = grain * rng.uniform(0.85, 1.0, f.n)
+    for k0 in range(0, f.n, 4096):
+        sl = slice(k0, k0 + 4096)
+        cx, cy = np.rint(px[sl]).astype(int), np.rint(py[sl]).astype(int)
+        X = cx[:, None] + ox[None, :]
+        Y = cy[:, None] + oy[None, :]
+        inside = (X - px[sl, None]) ** 2 + (Y - py[sl, None]) ** 2 <= rad[sl, None] ** 2
+        inside &= (X >= 0) & (X < size_px) & (Y >= 0) & (Y < size_px)
+        vals = np.broadcast_to(shade[sl, None], X.shape)
+        img[Y[inside], X[inside]] = vals[inside]
+    img = ndimage.gaussian_filter(img, blur_px)
+    img = np.clip(img + rng.normal(0, noise, img.shape), 0, 1)
+    return img, c

@@ -1,0 +1,290 @@
+"""``measure``: one analysis for every particle source -> metrics, fields and figures.
+
+:func:`analyse_particles` computes everything from :class:`~drumflow.core.frames.ParticleFrames`
+and a :class:`~drumflow.core.frames.DrumGeometry` and returns a :class:`Measurement`;
+:func:`measure` reads a source (path/glob or frames), resolves the geometry (explicit geometry >
+case > inferred from the data), analyses it and, with ``out``, writes ``metrics.json``,
+``fields.nc`` and ``figures/*.png`` (atomically).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Optional
+
+import numpy as np
+
+from drumflow.measure.coarse_grain import CrossSectionFields, bulk_solid_fraction, coarse_grain
+from drumflow.core.frames import DrumFrames, DrumGeometry, ParticleFrames, infer_geometry, prepare_frames, solid_body_omega
+from drumflow.measure.layer import LayerResult, measure_layer
+from drumflow.measure.surface import SurfaceResult, measure_surface
+
+STANDARD_GRAVITY = 9.80665
+
+
+@dataclass
+class Measurement:
+    """Everything measured on one source."""
+
+    frames: DrumFrames
+    fields: CrossSectionFields
+    phi_bulk: float
+    omega_rad_s: float
+    omega_source: str
+    surface: Optional[SurfaceResult]
+    layer: Optional[LayerResult]
+    metrics: dict[str, Any]
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+def _groups(omega: float, R: float, case=None) -> dict:
+    """Fr = omega^2 R / g, psi_omega = omega / sqrt(g/R) (000) and, with a case (densities), the
+    modified Froude number Fr* of 001 eq 15 (:mod:`drumflow.core.numbers`)."""
+    from drumflow.core import numbers
+
+    g = case.operation.gravity_m_s2 if case is not None else STANDARD_GRAVITY
+    out = {"froude": float(numbers.froude_number(abs(omega), R, g)), "psi_omega": float(numbers.psi_omega(abs(omega), R, g))}
+    if case is not None and omega != 0:
+        out["froude_modified"] = float(numbers.froude_modified(abs(omega), R, case.material.particle_density_kg_m3,
+                                                               case.fluid.density_kg_m3, g))
+    return out
+
+
+def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: float | None = None,
+                      kernel_width_m: float | None = None, tags: bool = True, case=None) -> Measurement:
+    """Measure particle frames in ``geometry`` (module docstring of each analysis for definitions)."""
+    from drumflow.measure import mixing, regime, zones
+    from drumflow import __version__
+
+    frames = prepare_frames(source.sorted_by_time(), geometry)
+    omega_measured = solid_body_omega(frames)
+    if geometry.omega_rad_s is not None:
+        omega, omega_source = float(geometry.omega_rad_s), "given"
+    else:
+        omega, omega_source = omega_measured, "measured from the bed's solid-body rotation"
+    fields = coarse_grain(frames, cell_m, kernel_width_m)
+    phi_b = bulk_solid_fraction(fields.solid_fraction)
+    surf = measure_surface(fields.solid_fraction, fields.frame_solid_fraction, fields.grid.centers,
+                           geometry.radius_m, phi_b, fields.particle_diameter_m)
+    lay = measure_layer(fields, surf.chord, omega, phi_b) if surf is not None else None
+    R = geometry.radius_m
+    m: dict[str, Any] = {"drumflow_version": __version__, "model": "measured", "source_kind": source.source_kind}
+    m.update(_groups(omega, R, case))
+    m["omega_rad_s"] = omega
+    m["omega_measured_rad_s"] = omega_measured
+    m["omega_source"] = omega_source
+    m["geometry"] = {"radius_m": R, "axial_length_m": frames.axial_length_m, "axis": geometry.axis,
+                     "center_m": list(geometry.center), "source": geometry.origin}
+    m["n_frames"] = len(frames.frames)
+    m["n_particles"] = int(frames.frames[-1].n)
+    m["particle_diameter_m"] = fields.particle_diameter_m
+    m["kernel"] = {"kind": "cell binning + Gaussian", "cell_m": fields.grid.cell_m, "width_m": fields.kernel_width_m}
+    m["solid_fraction_bulk"] = phi_b
+    times = frames.times
+    seconds = source.time_unit_note == "s"
+    if len(times) > 1 and seconds:
+        m["simulated_time_s"] = float(times[-1] - times[0])
+    m["time_unit"] = source.time_unit_note
+    m["fill_measured"] = float(np.sum(fields.solid_fraction) * fields.grid.cell_m**2 / (phi_b * math.pi * R * R)) if phi_b > 0 else 0.0
+    if surf is not None:
+        m["angle_of_repose_deg"] = surf.angle_fit_deg
+        m["angle_of_repose_fit_deg"] = surf.angle_fit_deg
+        m["angle_of_repose_max_local_deg"] = surf.angle_max_local_deg
+        m["angle_of_repose_frame_std_deg"] = surf.angle_std_deg
+        m["angle_of_repose_stderr_deg"] = surf.angle_stderr_deg
+        m["angle_of_repose_n_eff"] = surf.n_eff
+        m["surface_rises_towards"] = "+x" if surf.rises_towards_positive_x else "-x"
+        m["surface_half_chord_m"] = surf.chord.half_chord_m
+        m["surface_s_index_deg"] = surf.s_index_deg
+        m["surface_s_shaped"] = bool(surf.s_shaped)
+    if lay is not None:
+        m["flowing_layer_frame"] = lay.frame
+        if lay.flowing_depth_max_m is not None:
+            m["flowing_depth_m"] = lay.flowing_depth_max_m
+        if lay.flowing_depth_centre_m is not None:
+            m["flowing_depth_centre_m"] = lay.flowing_depth_centre_m
+        if lay.surface_velocity_max_m_s is not None:
+            m["surface_velocity_max_m_s"] = lay.surface_velocity_max_m_s
+        if lay.centre.surface_velocity is not None:
+            m["surface_velocity_centre_m_s"] = lay.centre.surface_velocity
+        m["kinematic_balance"] = {
+            "flux_down_m2_s": lay.flux_down_m2_s, "flux_up_m2_s": lay.flux_up_m2_s,
+            "omega_L2_over_2_m2_s": float(lay.flux_expected_m2_s),
+        }
+        if math.isfinite(lay.balance_ratio):
+            m["kinematic_balance"]["ratio_down_to_omega_L2_over_2"] = float(lay.balance_ratio)
+    meas = Measurement(frames, fields, phi_b, omega, omega_source, surf, lay, m)
+    z = zones.measure_zones(meas)
+    if z is not None:
+        m["zone_mass_fractions"] = z.mass_fractions
+        meas.extra["zones"] = z
+        if lay is not None:
+            _analytic_pattern(meas, z.codes, case)
+    reg = regime.detect_regime(meas)
+    m["regime"] = reg.regime
+    m["regime_evidence"] = reg.evidence
+    if tags:
+        mix = mixing.analyse_mixing(frames)
+        if mix is not None:
+            m["mixing"] = mix.summary()
+            if not seconds:  # times are step numbers: no rates or times in seconds
+                for key in ("t90_s", "axial_dispersion_m2_s"):
+                    m["mixing"].pop(key, None)
+            meas.extra["mixing"] = mix
+    m["axial"] = mixing.linear_density_summary(frames)
+    return meas
+
+
+#: 000's internal friction angle "about 33 deg", used for the pattern when no case gives one
+DEFAULT_INTERNAL_FRICTION_DEG = 33.0
+#: grain density assumed for the pattern's specific weight when no case gives one [kg/m3]
+DEFAULT_GRAIN_DENSITY = 2500.0
+
+
+def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
+    """Hand the measured inputs of 000 (alpha_l and the layer sections R03, h, alpha3) to the
+    analytic three-zone model and keep its pattern for the zones figure; the measured inputs go to
+    ``metrics["pattern_inputs"]``, the analytic zone fractions to ``pattern_zone_mass_fractions``.
+    Without a case, gamma = phi_b * 2500 kg/m3 * g and phi = 33 deg (000) are assumed (said so)."""
+    from drumflow.measure import zones
+
+    m = meas.metrics
+    alpha_l, sections = zones.pattern_inputs(meas, codes)
+    inputs = {"lifting_angle_deg": math.degrees(alpha_l),
+              "sections": [{"radius_m": sc["radius_m"], "thickness_m": sc["thickness_m"],
+                            "angle_deg": math.degrees(sc["angle_rad"]), "side": sc["side"]} for sc in sections]}
+    if case is not None:
+        gamma = case.material.bulk_density_kg_m3 * case.operation.gravity_m_s2
+        phi = case.material.internal_friction_angle_rad
+        g = case.operation.gravity_m_s2
+        inputs["assumed"] = []
+    else:
+        g = STANDARD_GRAVITY
+        gamma = meas.phi_bulk * DEFAULT_GRAIN_DENSITY * g
+        phi = math.radians(DEFAULT_INTERNAL_FRICTION_DEG)
+        inputs["assumed"] = [f"grain density {DEFAULT_GRAIN_DENSITY:g} kg/m3", f"internal friction {DEFAULT_INTERNAL_FRICTION_DEG:g} deg"]
+    m["pattern_inputs"] = inputs
+    try:
+        from drumflow.models.analytic.pattern import LayerSection, three_zone_pattern
+    except Exception as exc:  # noqa: BLE001 - the analytic overlay is optional; measuring goes on
+        m["pattern_note"] = f"analytic pattern unavailable: {type(exc).__name__}: {exc}"
+        return
+    if not sections or meas.omega_rad_s == 0:
+        return
+    try:
+        sections = [LayerSection(sc["radius_m"], sc["thickness_m"], sc["angle_rad"], sc["side"]) for sc in sections]
+        pat = three_zone_pattern(meas.frames.geometry.radius_m, min(max(m["fill_measured"], 0.01), 0.99), gamma, phi,
+                                 abs(meas.omega_rad_s), alpha_l, list(sections),
+                                 angle_of_repose_rad=meas.surface.chord.angle_rad, g=g)
+    except (ValueError, ArithmeticError) as exc:
+        m["pattern_note"] = f"analytic pattern not built from the measured inputs: {exc}"
+        return
+    except Exception as exc:  # noqa: BLE001 - a fault of the analytic module must not stop a measurement
+        m["pattern_note"] = f"analytic pattern failed: {type(exc).__name__}: {exc}"
+        return
+    m["pattern_zone_mass_fractions"] = {k: float(v) for k, v in pat.zone_mass_fractions.items()}
+    mirror = -1.0 if meas.omega_rad_s < 0 else 1.0
+
+    def overlay(ax, pat=pat, mirror=mirror):
+        colours = {"quasi_solid": "tab:blue", "free_fall": "tab:orange", "sliding_layer": "tab:red"}
+        for name, poly in pat.zone_polygons.items():
+            if len(poly):
+                ax.plot(mirror * poly[:, 0], poly[:, 1], color=colours.get(name, "k"), lw=1.0, label=f"000 {name}")
+        if len(pat.sliding_line_xy):
+            ax.plot(mirror * pat.sliding_line_xy[:, 0], pat.sliding_line_xy[:, 1], "k--", lw=0.8, label="000 sliding line AB")
+        ax.legend(fontsize=6, loc="upper left")
+
+    meas.extra["pattern_overlay"] = overlay
+    meas.extra["pattern"] = pat
+
+
+def resolve_geometry(source: ParticleFrames, geometry: DrumGeometry | None = None, case=None) -> DrumGeometry:
+    """Explicit geometry, else the case's (axis z through the origin), else inferred from the data."""
+    if geometry is not None:
+        return geometry
+    if case is not None:
+        from drumflow.api import resolve
+
+        return DrumGeometry.from_case(resolve(case))
+    return infer_geometry(source)
+
+
+def measure(source, geometry: DrumGeometry | None = None, case=None, out: str | Path | None = None,
+            timestep_s: float | None = None, figures: bool = True, dpi: int = 120,
+            cell_m: float | None = None, kernel_width_m: float | None = None, image_circle=None) -> dict:
+    """Measure any source (a path or glob of a LAMMPS/LIGGGHTS dump, VTK .vtp/.vtu/.pvd, a drumflow
+    result folder, an end-view image, continuum fields (.nc or an xarray Dataset), or
+    :class:`ParticleFrames`; ``image_circle`` gives an image's drum circle instead of finding it)
+    and return ``metrics.json``'s
+    dict (SPEC.md keys, ``model = "measured"``, ``source_kind``). With ``out``: writes
+    ``out/metrics.json``, ``out/fields.nc`` and ``out/figures/*.png``."""
+    from drumflow.measure.readers import read_source
+    from drumflow.core.files import write_json, write_netcdf
+
+    start = _time.perf_counter()
+    import xarray as xr
+
+    if isinstance(source, (ParticleFrames, xr.Dataset)):
+        data = source
+    else:
+        radius_hint = None
+        if case is not None:
+            from drumflow.api import resolve
+
+            radius_hint = 0.5 * resolve(case).material.particle_diameter_m
+        data = read_source(source, timestep_s=timestep_s, particle_radius_m=radius_hint)
+    from drumflow.measure.readers.image import ImageSeries
+    import xarray as xr
+
+    if isinstance(data, xr.Dataset):
+        from drumflow.measure.continuum import analyse_fields
+
+        if geometry is None and case is None:
+            raise ValueError("continuum fields need the drum: give a case or --radius and --rpm")
+        resolved = None
+        if case is not None:
+            from drumflow.api import resolve
+
+            resolved = resolve(case)
+        geom = geometry if geometry is not None else DrumGeometry.from_case(resolved)
+        metrics = analyse_fields(data, geom, resolved)
+        metrics["wall_time_s"] = _time.perf_counter() - start
+        if out is not None:
+            write_json(Path(out) / "metrics.json", metrics)
+        return metrics
+    if isinstance(data, ImageSeries):
+        from drumflow.measure.image import measure_images
+
+        resolved = None
+        if case is not None:
+            from drumflow.api import resolve
+
+            resolved = resolve(case)
+        metrics = measure_images(data, geometry=geometry, case=resolved, out=out, dpi=dpi if figures else None,
+                                 circle=image_circle)
+        metrics["wall_time_s"] = _time.perf_counter() - start
+        if out is not None:
+            write_json(Path(out) / "metrics.json", metrics)
+        return metrics
+    geom = resolve_geometry(data, geometry, case)
+    resolved_case = None
+    if case is not None:
+        from drumflow.api import resolve
+
+        resolved_case = resolve(case)
+    meas = analyse_particles(data, geom, cell_m, kernel_width_m, case=resolved_case)
+    meas.metrics["wall_time_s"] = _time.perf_counter() - start
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        from drumflow.report.measurement import fields_dataset, write_figures
+
+        write_netcdf(out / "fields.nc", fields_dataset(meas))
+        if figures:
+            meas.metrics["figures"] = write_figures(meas, out / "figures", dpi)
+        meas.metrics["wall_time_s"] = _time.perf_counter() - start
+        write_json(out / "metrics.json", meas.metrics)
+    return meas.metrics

@@ -1,0 +1,913 @@
+"""The two-phase (Euler-Euler) solver core: 001 eqs 1-7 on a :class:`.grid.Grid`.
+
+Equations (per unit volume; ``phi = phi_s``, ``phi_f = 1 - phi``; one shared fluid pressure ``p``;
+``p_s`` the solid pressure per unit mixture area of docs/models.md)::
+
+    d phi/dt + div(phi u_s) = 0,          div(phi u_s + phi_f u_f) = 0
+    phi rho_s Du_s/Dt   = -phi grad p - grad p_s + div(2 eta D'_s) + phi rho_s g + K (u_f - u_s)
+    phi_f rho_f Du_f/Dt = -phi_f grad p + mu_f lap u_f           + phi_f rho_f g - K (u_f - u_s)
+
+Time step (fractional step on the mixture volume flux, pressure increment form):
+
+1. closures at the old state: shear rate (Green-Gauss gradient), ``p_s`` and ``eta`` from the
+   solid-stress closure, ``K`` from the drag closure (slip lagged);
+2. ``dt`` from the Courant number (0.8) on the face velocities that carry flux, the acoustic
+   Courant number (0.5) of the solid-pressure wave speed ``c = sqrt((dp_s/dphi)/rho_s)`` (the
+   stiffness limit) and the diffusive limit of a rate-dependent pressure (``zeta = dp_s/dgamma``);
+3. *face forces* ``f_s = -phi grad_n p - grad_n p_s + phi rho_s g.n`` and
+   ``f_f = -phi_f grad_n p + phi_f rho_f g.n`` on every face (balanced force: a hydrostatic state
+   has ``f = 0`` on every face, hence no spurious motion), reconstructed to cells;
+4. predictor with implicit drag and implicit full-tensor solid stress: the fluid momentum is
+   eliminated cell by cell (``u_f = (b_f + K u_s)/A_f``), which leaves one sparse system for the
+   solid deviation velocity ``u_s - u_rigid`` (direct, :mod:`.linsolve`); the upwind momentum
+   advection and the fluid viscosity are point-implicit (their diagonal implicit);
+5. face velocities by momentum interpolation (Rhie-Chow with the drag-coupled 2x2 face inverse
+   ``M_f^-1``, phase-fraction weighted, plus ``face_memory`` times the previous face/cell
+   mismatch), then a Poisson equation for the pressure increment ``dp`` that makes the mixture
+   face flux divergence free: ``sum_f a beta_f (dp_i - dp_nb) = -V div(U_mix*)``,
+   ``beta = [phi, phi_f] M_f^-1 [phi, phi_f]^T > 0`` at any packing (the coupling that stays
+   stable at close packing: beta tends to the mixture ``dt/rho_mix`` when drag dominates; QDLDL,
+   :mod:`.linsolve`);
+6. the solid fraction is advected with the corrected solid face velocities (SSP-RK2, van Leer,
+   bounded in ``[0, phi_max]``, conservative on merged cut cells, :mod:`.operators`).
+
+Empty cells: the solid inertia and drag use ``max(phi, phi_res)`` (``phi_res = 1e-6``) plus a
+residual drag ``K_res = rho_s phi_res / tau_res`` (``tau_res = 1e-2 s``), while the forces
+(gravity, pressure) use the true ``phi``: the solid momentum equation stays regular where there are
+no solids and its velocity there relaxes to the fluid's; below ``phi_res`` it is set to the fluid's
+(a phantom: its flux ``phi U`` is 0). Phantoms are kept out of the solid shear rate (phi-weighted
+Green-Gauss) and out of the solid stress (cells below ``phi_cfl = 1e-4`` carry none, and a
+tangential derivative next to them is one-sided, as at a free surface).
+
+Kinetic theory: the granular temperature ``Theta`` (``Fields.theta``) enters every
+:class:`SolidState` the solver builds (:meth:`ContinuumSolver.solid_state`; a bed at rest set up by
+:meth:`ContinuumSolver.set_bed_at_rest` has ``Theta = 0``, held by the frictional pressure alone).
+``granular_temperature = "algebraic"``: :meth:`ContinuumSolver.refresh` sets Theta to the closure's
+local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``), without the
+compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
+limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
+stably, but its angle came out 2.7 deg lower; halving the limited step changes it by 0.01 deg:
+docs/models.md). ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
+
+    3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
+        = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
+
+(:mod:`.granular_temperature`: upwind advection with the solid face fluxes, point-implicit;
+conduction implicit; dissipation ``gamma(Theta^n)/Theta^n Theta^{n+1}`` and drag exchange implicit;
+production explicit and >= 0; Theta >= 0, 0 in empty cells; no-slip walls adiabatic, the
+Johnson-Jackson wall its Robin flux). Cut cells below ``source_merge_alpha`` (0.5) take the sources
+``div u_s`` and ``D':D'`` as the volume mean over the group that links them to their widest
+neighbour (:func:`.grid.small_cell_groups`, :func:`.operators.group_mean`): the face divergence
+of a sliver is its net flux over a tiny volume, and fed to the explicit compression heating it
+raised Theta to 1e2-1e3 m^2/s^2 in single corner cells once the step grew (docs/models.md).
+
+Johnson-Jackson wall (002 eq 33, ``closures.wall.velocity_condition == "stress"``): the stress
+operator is free-slip at the wall (one-sided tangential derivatives) and the wall stress
+``tau_w = -C u_slip`` acts on the tangential solid velocity of the wall cut cells,
+``C = -tau_w(u^n)/u^n`` (collisional part ``~ sqrt(Theta)``, Coulomb part
+``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, point-implicit like the end-wall friction), the block
+``A_w C (I - n n^T)`` in the implicit system; the normal velocity is left to the closed cut faces.
+The implicit solid unknown is then ``u_s`` itself rather than its deviation from the rigid wall
+motion (a bed at rest is exactly stress-free); the fluid keeps its no-slip wall.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import numpy as np
+from drumflow.models.continuum import operators as op
+from drumflow.models.continuum.closures.base import SolidState
+from drumflow.models.continuum.closures.kinetic_theory import mean_free_path, radial_distribution
+from drumflow.models.continuum.granular_temperature import advance_granular_temperature
+from drumflow.models.continuum.closures.end_walls import NoEndWalls
+from drumflow.models.continuum.closures.kinematics import shear_rate as shear_rate_ufunc
+from drumflow.models.continuum.fields import Fields
+from drumflow.models.continuum.grid import Grid, small_cell_groups
+from drumflow.models.continuum.linsolve import NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver, coo_matvec, nested_dissection_order
+from drumflow.models.continuum.walls import WallMotion
+
+
+@dataclass
+class SolverOptions:
+    """Numerical options: Courant number (001: 0.8), largest step [s], residual fraction and drag
+    time, advection limiter on/off, the solid fraction below which solids do not limit the step,
+    the acoustic Courant number of the explicit solid pressure, the slaving threshold of cut cells."""
+
+    courant: float = 0.8
+    dt_max: float = 1e-3
+    phi_res: float = 1e-6
+    tau_res: float = 1e-2
+    limited: bool = True
+    phi_cfl: float = 1e-4  # solids below this fraction do not limit dt (their flux is ~0)
+    acoustic_courant: float = 0.5  # c dt / h of the solid-pressure waves (stability: < 0.707)
+    slave_alpha: float = 0.0  # cut cells below this volume fraction are slaved to their faces (off)
+    face_memory: float = 0.5  # m of the face momentum interpolation (0: plain Rhie-Chow)
+    implicit_solid_pressure: bool = True  # linearised backward-Euler solid pressure
+    shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
+    rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
+    acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
+    acoustic_courant_start_up: float = 0.0  # the smaller c dt / h before start_up_time (0: none)
+    start_up_time: float = 0.0  # [s] of simulated time with acoustic_courant_start_up
+    implicit_pressure_iterations: int = 1  # solves of the implicit pressure: 1 linearised, more Picard (secant stiffness)
+    source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
+    acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
+    segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
+    pressure_rate_relaxation_time: float = 0.0  # [s] a rate-dependent p_s reads the shear rate relaxed over this (0: as is)
+
+
+class ContinuumSolver:
+    """Two-phase solver on ``grid`` with a :class:`.closures.registry.ClosureSet` ``closures``.
+
+    ``rho_s`` [kg/m^3]; ``fluid_density``, ``fluid_viscosity`` [kg/m^3, Pa s]; ``gravity`` (gx, gy)
+    [m/s^2]; ``walls`` the rigid wall motion; ``phi_max`` the upper bound of the solid fraction
+    (default: the closure's ``phi_max``).
+    """
+
+    def __init__(self, grid: Grid, closures, rho_s: float, fluid_density: float, fluid_viscosity: float,
+                 gravity=(0.0, -9.81), walls: WallMotion = WallMotion(), phi_max: float | None = None,
+                 options: SolverOptions | None = None):
+        self.grid = grid
+        self.closures = closures
+        unsupported = [f for f in closures.extra_fields if f != "granular_temperature"]
+        if unsupported:
+            raise ValueError(f"this solver core transports only the granular temperature; closure needs {unsupported}")
+        if closures.wall.velocity_condition not in ("dirichlet", "stress"):
+            raise ValueError(f"wall closure {closures.wall.name!r}: velocity condition "
+                             f"{closures.wall.velocity_condition!r} is not supported (dirichlet or stress)")
+        self.stress = closures.solid_stress
+        # the kinetic-theory term (carries Theta), its mode ("transport" / "algebraic") and the wall
+        self._kt = next((t for t in self.stress.terms if "granular_temperature" in t.extra_fields), None)
+        self._algebraic = self._kt is not None and self._kt.temperature == "algebraic"
+        self.wall = closures.wall
+        self._jj_wall = closures.wall.velocity_condition == "stress"  # partial slip (Johnson-Jackson)
+        self.drag = closures.drag
+        self.end_walls = getattr(closures, "end_walls", None) or NoEndWalls()
+        self.rho_s = float(rho_s)
+        self.rho_f = float(fluid_density)
+        self.mu_f = float(fluid_viscosity)
+        self.g = (float(gravity[0]), float(gravity[1]))
+        self.walls = walls
+        if phi_max is None:
+            phi_max = min((getattr(t, "phi_max", 1.0) for t in self.stress.terms), default=0.635)
+        self.phi_max = float(phi_max)
+        self.opt = options or SolverOptions()
+        d = getattr(self.stress.terms[0], "d", None) if self.stress.terms else None
+        gmag = float(np.hypot(*self.g))
+        self.shear_rate_cap = (self.opt.shear_rate_cap_factor * np.sqrt(gmag / d)
+                               if d and gmag > 0 and self.opt.shear_rate_cap_factor > 0 else np.inf)
+        self.index = -np.ones(grid.shape, dtype=np.int64)
+        act = grid.active
+        self.index[act] = np.arange(int(act.sum()))
+        self.n = int(act.sum())
+        # linear solvers (.linsolve): one fixed pattern for the face-Laplacian systems (open faces),
+        # a nested-dissection order for the stress system (u', v' of a cell together)
+        ones = np.ones(grid.shape)
+        fr, fc, _ = op.poisson_matrix(self.index, grid.ax, grid.ay, ones, ones)
+        self._face_solver = SymmetricPatternSolver(fr, fc, self.n)
+        jj, ii = np.nonzero(act)
+        # the systems that couple only cells holding solids (implicit solid pressure, Theta
+        # conduction) factorise only the 8 x 8 tiles of the grid that hold a coupled cell
+        self._solid_pressure_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        self._theta_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        self._stress_iso_solver = TiledSubsetSolver(fr, fc, self.n, jj // 8, ii // 8)
+        cells = nested_dissection_order(ii, jj)
+        self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
+        self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
+        self.wvx, self.wvy = walls.velocity(grid.wall_x, grid.wall_y)
+        self.state = Fields.zeros(grid.shape)
+        # the walls hold the solids with no-slip, or (Johnson-Jackson) by a wall stress on a free-slip
+        # stress operator (_wall_friction_triplets); the fluid keeps its no-slip wall either way
+        self._solid_noslip = np.zeros_like(grid.wall_noslip) if self._jj_wall else grid.wall_noslip
+        # reference of the implicit solid velocity unknown: the rigid wall motion with no-slip walls
+        # (the deviation vanishes on them); zero with a slip wall, whose bed at rest is then exactly
+        # stress-free (the stress operator on cut cells is not exact for a rigid rotation)
+        z = np.zeros(grid.shape)
+        self._srefx, self._srefy = (z, z.copy()) if self._jj_wall else (self.urx, self.ury)
+        self._wall_rhs = None
+        # cut cells below slave_alpha: velocity reconstructed from their faces after each step, and
+        # (almost) no weight in the momentum interpolation of face velocities
+        self._slaved = grid.active & (grid.alpha < self.opt.slave_alpha)
+        # the cut cells at the wall, (j, i), and their wall normal for the solids' no-penetration:
+        # the drum's exact radial normal at the wall point (omega x r is normal to it, so a rigid
+        # rotation has no normal velocity there), a strip's flat-wall normal
+        self._wall_cells = np.nonzero(grid.active & (grid.wall_area > 0))
+        if grid.kind == "drum":
+            wx, wy = grid.wall_x[self._wall_cells], grid.wall_y[self._wall_cells]
+            r = np.hypot(wx, wy)
+            self._wall_normal = (wx / r, wy / r)
+        else:
+            self._wall_normal = (grid.wall_nx[self._wall_cells], grid.wall_ny[self._wall_cells])
+        self._interp_weight = np.where(self._slaved, 1e-9, 1.0)
+        # cut cells below source_merge_alpha read the granular-temperature sources (div u, D':D')
+        # as the volume mean over them and their widest neighbour (a sliver's own face divergence
+        # is meaningless: 1e3-1e4 1/s over a volume fraction of 1e-2)
+        self._source_group = small_cell_groups(grid, self.opt.source_merge_alpha)
+        # diagonal of the fluid viscous operator mu_f (sum_f a + A_w/delta)/V [kg/(m^3 s)]
+        gg = grid
+        asum = gg.ax + np.roll(gg.ax, -1, axis=1) + gg.ay + np.roll(gg.ay, -1, axis=0)
+        wall_dist = np.where(gg.wall_dist > 0, gg.wall_dist, 1.0)
+        wall = np.where(gg.wall_noslip > 0, gg.wall_area / wall_dist, 0.0)
+        # the solids' no-slip wall area and distance on the unknowns: eta A_w / delta of the
+        # segregated stress solve
+        self._solid_wall_area = np.where(self._solid_noslip > 0, gg.wall_area, 0.0)[gg.active]
+        self._solid_wall_dist = wall_dist[gg.active]
+        self._fluid_visc_diag = np.where(gg.active, self.mu_f * (asum + wall) / np.where(gg.active, gg.volume, 1.0), 0.0)
+        self.set_hydrostatic_fluid_pressure()
+        self.last_dt = 0.0
+        self.last_limiter = 1.0
+        self._stiffness_cache = None
+        self._raw_pressure = None
+
+    # ------------------------------------------------------------------------------------------
+    # set-up helpers
+    # ------------------------------------------------------------------------------------------
+    def set_hydrostatic_fluid_pressure(self) -> None:
+        """``p = rho_f g . x`` at the nominal cell centres (zero at the origin): the face gradients
+        use the nominal spacing ``h``, so this is the discrete hydrostatic fluid pressure."""
+        g = self.grid
+        X, Y = np.meshgrid(g.xc, g.yc)
+        self.state.p = np.where(g.active, self.rho_f * (self.g[0] * X + self.g[1] * Y), 0.0)
+
+    def set_rigid_motion(self) -> None:
+        """Both phases move with the walls (the rigid field ``U + omega x r``), cells and faces."""
+        s, g = self.state, self.grid
+        act = g.active
+        s.us = np.where(act, self.urx, 0.0)
+        s.vs = np.where(act, self.ury, 0.0)
+        s.uf, s.vf = s.us.copy(), s.vs.copy()
+        xf = (g.x0 + np.arange(g.nx) * g.h)[None, :] + 0.0 * g.cy   # x-faces: x = x0 + i h
+        s.usx = np.where(g.ax > 0, self.walls.velocity(xf, g.yc[:, None] + 0.0 * g.cx)[0], 0.0)
+        yf = (g.y0 + np.arange(g.ny) * g.h)[:, None] + 0.0 * g.cx   # y-faces: y = y0 + j h
+        s.usy = np.where(g.ay > 0, self.walls.velocity(g.xc[None, :] + 0.0 * g.cy, yf)[1], 0.0)
+        s.ufx, s.ufy = s.usx.copy(), s.usy.copy()
+
+    def solid_state(self, phi, shear_rate, theta=None, div_u=0.0) -> SolidState:
+        """The :class:`SolidState` the closures read. With a closure that carries the granular
+        temperature, ``theta`` defaults to the state's ``theta`` when ``phi`` has the grid's shape
+        (else 0, e.g. the bed at rest of :meth:`hydrostatic_column`); without one it is ``None``."""
+        if self._kt is None:
+            theta = None
+        elif theta is None:
+            theta = self.state.theta if np.shape(phi) == self.state.theta.shape else 0.0
+        return SolidState(phi=phi, shear_rate=shear_rate, div_u=div_u, granular_temperature=theta)
+
+    def pressure_of(self, phi, shear_rate, theta=None) -> np.ndarray:
+        """Solid pressure [Pa] (``theta``: :meth:`solid_state`)."""
+        return np.asarray(self.stress.pressure(self.solid_state(phi, shear_rate, theta)), dtype=float)
+
+    def invert_pressure(self, target: float, shear_rate: float = 0.0, lo: float | None = None) -> float:
+        """The ``phi`` at which the closure pressure equals ``target`` (bisection on (lo, phi_max));
+        kinetic theory at ``Theta = 0`` (only the frictional pressure)."""
+        lo = 0.0 if lo is None else lo
+        hi = self.phi_max
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if float(self.pressure_of(np.array([mid]), np.array([shear_rate]), theta=0.0)[0]) > target:
+                hi = mid
+            else:
+                lo = mid
+        return 0.5 * (lo + hi)
+
+    def hydrostatic_column(self, n_rows: int, top_row: int, shear_rates=None) -> tuple[np.ndarray, np.ndarray]:
+        """Discrete equilibrium of a settled layer of ``n_rows`` rows ending at ``top_row`` (rows
+        above empty), gravity ``g_y < 0``: each y-face satisfies
+        ``(p_s,U - p_s,D)/h = -(phi_U + phi_D)/2 (rho_s - rho_f) |g_y|`` exactly (the balance of the
+        face forces), solved row by row downwards. Returns ``(phi, p_s)`` per row, top first.
+        A bed at rest has ``Theta = 0``: with kinetic theory only the frictional pressure holds it."""
+        dr = (self.rho_s - self.rho_f) * (-self.g[1]) * self.grid.h
+        phis, ps = [], []
+        phi_up, p_up = 0.0, 0.0
+        for k in range(n_rows):
+            gam = 0.0 if shear_rates is None else float(shear_rates[k])
+
+            def resid(ph):
+                return (float(self.pressure_of(np.array([ph]), np.array([gam]), theta=0.0)[0]) - p_up
+                        - 0.5 * (phi_up + ph) * dr)
+
+            lo, hi = 0.0, self.phi_max
+            if resid(lo) > 0:
+                lo = 0.0
+            for _ in range(200):
+                mid = 0.5 * (lo + hi)
+                if resid(mid) > 0:
+                    hi = mid
+                else:
+                    lo = mid
+            ph = 0.5 * (lo + hi)
+            p_up = p_up + 0.5 * (phi_up + ph) * dr
+            phi_up = ph
+            phis.append(ph)
+            ps.append(p_up)
+        return np.array(phis), np.array(ps)
+
+    def set_bed_at_rest(self, surface_y: float) -> None:
+        """A bed at rest filling every active cell whose nominal centre lies below ``surface_y``,
+        in the discrete hydrostatic equilibrium of :meth:`hydrostatic_column`."""
+        g = self.grid
+        rows = np.nonzero(g.yc < surface_y)[0]
+        if rows.size == 0:
+            return
+        top = int(rows.max())
+        phis, _ = self.hydrostatic_column(top + 1, top)
+        phi = np.zeros(g.shape)
+        for k, row in enumerate(range(top, -1, -1)):
+            phi[row, :] = phis[k]
+        self.state.phi = np.where(g.active, phi, 0.0)
+        self.state.theta = np.zeros(g.shape)
+        self.refresh()
+
+    def refresh(self) -> None:
+        """Recompute p_s, eta and the shear rate from the current state (diagnostics); with the
+        algebraic granular temperature also Theta (:meth:`_algebraic_temperature`)."""
+        self._stiffness_cache = None
+        gamma = self._shear_rate(self.state.us, self.state.vs)
+        if self._algebraic:
+            self.state.theta = self._algebraic_temperature(gamma)
+        relaxed = self.state.shear_rate_pressure if self.opt.pressure_rate_relaxation_time > 0 else None
+        ps, eta = self._stress(self.state.phi, gamma, relaxed)
+        self.state.shear_rate, self.state.p_s, self.state.eta = gamma, ps, eta
+
+    def pressure_shear_rate(self) -> np.ndarray:
+        """The shear rate the solid pressure reads: the state's relaxed one
+        (``pressure_rate_relaxation_time > 0``, :meth:`_relax_pressure_shear_rate`), else the
+        shear rate."""
+        s = self.state
+        return s.shear_rate_pressure if self.opt.pressure_rate_relaxation_time > 0 else s.shear_rate
+
+    def _relax_pressure_shear_rate(self, dt: float) -> None:
+        """``d gamma_p/dt = (gamma_dot - gamma_p)/tau`` over the step, backward Euler with the
+        step's shear rate: ``gamma_p <- (gamma_p + (dt/tau) gamma_dot)/(1 + dt/tau)``. The same
+        steady state; a shear-rate change at the grid scale and step rate reaches the pressure
+        damped by ``(dt/tau)/(2 + dt/tau)`` (docs/models.md, "Relaxed shear rate of the pressure")."""
+        tau = self.opt.pressure_rate_relaxation_time
+        if tau <= 0:
+            return
+        s = self.state
+        w = dt / tau
+        s.shear_rate_pressure = (s.shear_rate_pressure + w * s.shear_rate) / (1.0 + w)
+
+    # ------------------------------------------------------------------------------------------
+    # pieces of a step
+    # ------------------------------------------------------------------------------------------
+    def _shear_rate(self, u, v):
+        g = self.grid
+        slip = self._solid_noslip > 0  # wall value: the wall velocity (no-slip) or the cell's own (slip)
+        wu = np.where(slip, self.wvx, u)
+        wv = np.where(slip, self.wvy, v)
+        w = np.maximum(self.state.phi, self.opt.phi_res)
+        ux, uy = op.gradient(u, g.ax, g.ay, g.alpha, g.h, g.wall_area, g.wall_nx, g.wall_ny, wu, w)
+        vx, vy = op.gradient(v, g.ax, g.ay, g.alpha, g.h, g.wall_area, g.wall_nx, g.wall_ny, wv, w)
+        gam = np.where(g.active, shear_rate_ufunc(ux, uy, vx, vy), 0.0)
+        if self.opt.shear_rate_cap_factor > 0:
+            # granular shear rates scale with sqrt(g/d); a Green-Gauss gradient in a sliver cut cell
+            # can be orders above (velocities of a nearly empty neighbour over a tiny volume)
+            gam = np.minimum(gam, self.shear_rate_cap)
+        return gam
+
+    def _stress(self, phi, gamma, gamma_p=None):
+        """(p_s, eta) at ``phi`` and the shear rate ``gamma``, the pressure at the shear rate
+        ``gamma_p`` (default ``gamma``)."""
+        gamma_p = gamma if gamma_p is None else gamma_p
+        st = self.solid_state(phi, gamma)
+        if gamma_p is not gamma:
+            st = dataclasses.replace(st, pressure_shear_rate=gamma_p)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            # I = gamma d / sqrt(p/rho) divides by a vanishing pressure in empty cells (-> mu_d)
+            res = self.stress.evaluate(st)
+        # kept for pressure_stiffness (evaluate's pressure is pressure_of's, the same arithmetic)
+        self._raw_pressure = ((phi, gamma_p, self.state.theta), np.asarray(res.pressure, dtype=float))
+        act = self.grid.active
+        return np.where(act, res.pressure, 0.0), np.where(act, np.nan_to_num(res.viscosity, posinf=1e300), 0.0)
+
+    # --- granular temperature and the Johnson-Jackson wall --------------------------------------
+    def _drag_coefficient(self) -> np.ndarray:
+        """The drag closure's K_fs at the current state (without the residual drag) [kg/(m^3 s)]."""
+        s = self.state
+        phie = np.maximum(s.phi, self.opt.phi_res)
+        slip = np.hypot(s.uf - s.us, s.vf - s.vs)
+        return np.where(self.grid.active, np.asarray(self.drag.coefficient(phie, slip), dtype=float), 0.0)
+
+    def _solid_divergence(self) -> np.ndarray:
+        """``div u_s`` [1/s] of the solid face velocities (the flux-carrying ones), over the merged
+        groups of the small cut cells (``source_merge_alpha``): net outflow of the group / its volume."""
+        s, g = self.state, self.grid
+        return self._group_mean(op.divergence(s.usx, s.usy, g.ax, g.ay, g.alpha, g.h))
+
+    def _group_mean(self, q) -> np.ndarray:
+        """``q`` averaged (volume-weighted) over the source groups of small cut cells."""
+        return op.group_mean(q, self.grid.volume, self._source_group)
+
+    def _algebraic_temperature(self, gamma) -> np.ndarray:
+        """Local-equilibrium Theta of the kinetic-theory closure (its ``algebraic_temperature``:
+        production = dissipation + drag exchange) at the shear rate ``gamma``, the solid face
+        divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``). Small
+        cut cells read the sources (``gamma^2``, ``div u``) of their merged group, as in the
+        transport mode. The local balance holds where the mean free path ``lambda`` is short against
+        a cell; beyond, Theta is capped at the velocity difference over a cell, ``Theta h^2 /
+        (h^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
+        ``max(div u, 0)``: dilation cools, but the compression work ``-p_s div u`` is left out (with
+        no heat capacity it fed back through the pressure and diverged; docs/models.md)."""
+        return self._local_balance_temperature(np.sqrt(self._group_mean(gamma * gamma)))
+
+    def _local_balance_temperature(self, gamma_src) -> np.ndarray:
+        """:meth:`_algebraic_temperature` at the shear rate ``gamma_src`` the balance reads."""
+        s, g = self.state, self.grid
+        st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=np.maximum(self._solid_divergence(), 0.0))
+        with np.errstate(invalid="ignore", over="ignore"):
+            th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
+            lam = np.asarray(mean_free_path(s.phi, self._kt.d, self._kt.phi_max, self._kt.gap_min), dtype=float)
+            th = th * (g.h * g.h / (g.h * g.h + lam * lam))
+        ok = g.active & (s.phi >= self.opt.phi_cfl) & np.isfinite(th)
+        return np.where(ok, np.maximum(th, 0.0), 0.0)
+
+    def _algebraic_rate_stiffness(self) -> np.ndarray:
+        """``zeta = dp_s/d gamma_dot`` [Pa s] with the algebraic granular temperature, whose kinetic
+        pressure follows the shear rate at once (~ gamma_dot^2 in simple shear): a one-sided
+        difference of 1 % in the shear rate the balance reads (of the merged group in small cut
+        cells) at the current state (``state.p_s`` from :meth:`refresh`)."""
+        s = self.state
+        gamma_src = np.sqrt(self._group_mean(s.shear_rate * s.shear_rate))
+        th1 = self._local_balance_temperature(1.01 * gamma_src)
+        p1 = self.pressure_of(s.phi, s.shear_rate, theta=th1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            zeta = np.maximum(p1 - s.p_s, 0.0) / (0.01 * gamma_src)
+        return np.where(gamma_src > 0, zeta, 0.0)
+
+    def wall_slip(self) -> np.ndarray:
+        """Signed tangential slip ``(u_s - u_rigid) . t`` [m/s] of the wall cells, ``t = (-n_y, n_x)``
+        (the rigid motion at the cell centroid, the convention of the no-slip stress operator,
+        whose deviation velocity vanishes on the wall); 0 in cells without wall."""
+        s, g = self.state, self.grid
+        ut = -(s.us - self.urx) * g.wall_ny + (s.vs - self.ury) * g.wall_nx
+        return np.where(g.wall_area > 0, ut, 0.0)
+
+    def _wall_friction_triplets(self, r, c, v):
+        """Johnson-Jackson wall (002 eq 33) in the implicit solid stress system: the wall stress
+        ``tau_w = -C u_slip`` on the tangential deviation velocity of every wall cut cell holding
+        solids, ``C = -tau_w(u^n)/u^n`` from the closure's ``johnson_jackson_shear_stress`` (the
+        collisional part ``pi/6 sqrt(3) phi_spec (phi/phi_max) rho_s g0 sqrt(Theta)`` and the
+        regularised Coulomb part ``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, ``N_f`` the cell's solid
+        pressure; point-implicit, as the end-wall friction). The force ``-A_w C (I - n n^T) u'`` adds
+        ``A_w C (I - n n^T)`` to the 2x2 block of the cell; the normal velocity is left alone (the
+        cut-cell apertures close the wall). The unknown is ``u - u_ref`` (``u_ref = 0``): the slip
+        ``u - u_rigid`` puts ``A_w C (I - n n^T)(u_rigid - u_ref)`` on the right-hand side
+        (``self._wall_rhs``)."""
+        s, g, o = self.state, self.grid, self.opt
+        m = g.active & (g.wall_area > 0) & (s.phi > o.phi_cfl)
+        self._wall_rhs = None
+        if not m.any():
+            return r, c, v
+        ut = np.abs(self.wall_slip()[m])
+        ut = np.maximum(ut, 1e-30)  # tau_w is odd in the slip: C = -tau_w(|u|)/|u|, finite at u = 0
+        phi = s.phi[m]
+        g0 = radial_distribution(phi, self.wall.phi_max, 1e-6)
+        theta = s.theta[m] if self._kt is not None else np.zeros_like(phi)
+        tau = np.asarray(self.wall.shear_stress(ut, phi, theta, g0, s.p_s[m]), dtype=float)
+        coef = g.wall_area[m] * np.maximum(-tau / ut, 0.0)
+        nx_, ny_ = g.wall_nx[m], g.wall_ny[m]
+        me = self.index[m]
+        N = self.n
+        rows = np.concatenate([me, me + N, me, me + N])
+        cols = np.concatenate([me, me + N, me + N, me])
+        vals = np.concatenate([coef * ny_ * ny_, coef * nx_ * nx_, -coef * nx_ * ny_, -coef * nx_ * ny_])
+        dx, dy = (self.urx - self._srefx)[m], (self.ury - self._srefy)[m]
+        self._wall_rhs = np.zeros(2 * N)
+        np.add.at(self._wall_rhs, me, coef * (ny_ * ny_ * dx - nx_ * ny_ * dy))
+        np.add.at(self._wall_rhs, me + N, coef * (nx_ * nx_ * dy - nx_ * ny_ * dx))
+        return np.concatenate([r, rows]), np.concatenate([c, cols]), np.concatenate([v, vals])
+
+    def _segregated_stress_solve(self, r, c, v, diag, rhs, etax, etay, eta_t) -> np.ndarray:
+        """The implicit solid stress with ``u'`` and ``v'`` apart, on one SPD matrix: the
+        predictor ``(D + S) x = b`` (``S`` the full stress operator of :func:`.operators.stress_matrix`
+        and the wall terms, triplets ``r, c, v``; ``D`` the diagonal ``diag``) is solved as
+        ``(D + S_iso) x^{n+1} = b + (S_iso - S) x^n``, ``x^n`` the deviation velocity of the old
+        state and ``S_iso`` the component-wise operator ``-div(4/3 eta grad q)`` (compact face
+        differences, harmonic face viscosities ``etax, etay``) plus the no-slip wall term
+        ``eta A_w/delta`` (the same for both components). The lagged part holds the
+        cross-derivative terms and the difference of the tangential coefficient (1) from 4/3 --
+        OpenFOAM's split of the viscous term (the component-wise Laplacian implicit,
+        ``div(eta dev2(grad(u)^T))`` explicit), with the implicit coefficient raised from eta to
+        4/3 eta. A steady state is the coupled system's exactly. Stability:
+        for any eta >= 0, ``2 eta D':D' <= 2 eta |grad u|^2 = 3/2 (4/3 eta |grad u|^2)``, so the
+        eigenvalues of ``(D + S_iso)^{-1} (D + S)`` lie in (0, 3/2] and the lag's amplification
+        in [-1/2, 1) (for constant eta its largest modulus is 1/4 at dt -> infinity). Only with
+        no-slip walls: a slip wall (Johnson-Jackson) leaves a rigid rotation of the deviation
+        velocity stress-free under ``S`` but not under ``S_iso``, and the lag then relaxes it by
+        ``D/(D + S_iso)`` a step (0.9995 measured), so that wall keeps the coupled solve."""
+        g, s = self.grid, self.state
+        act = g.active
+        n = self.n
+        x_old = np.concatenate([(s.us - self._srefx)[act], (s.vs - self._srefy)[act]])
+        fr, fc, fv = op.poisson_matrix(self.index, g.ax, g.ay, (4.0 / 3.0) * etax, (4.0 / 3.0) * etay)
+        wall = eta_t[act] * self._solid_wall_area / self._solid_wall_dist
+
+        def iso(q):
+            return coo_matvec(fr, fc, fv, q, n) + wall * q
+
+        lagged = np.concatenate([iso(x_old[:n]), iso(x_old[n:])]) - coo_matvec(r, c, v, x_old, 2 * n)
+        b = rhs + lagged
+        M = self._stress_iso_solver.values(fv, diag + wall)
+        X = self._stress_iso_solver.solve(M, np.stack([b[:n], b[n:]], axis=1))
+        return np.concatenate([X[:, 0], X[:, 1]])
+
+    def _advance_temperature(self, dt, phi_old, k_fs) -> None:
+        """Theta^{n+1} by :func:`.granular_temperature.advance_granular_temperature` (transport),
+        with the step's solid face fluxes (first-order upwind in ``phi_old``), its shear rate (the
+        old state's, as the stress of the step) and the divergence of the new solid face velocities."""
+        s, g = self.state, self.grid
+        phx_up, phy_up = op.muscl_face_values(phi_old, s.usx, s.usy, g.ax, g.ay, False)
+        Qx, Qy = g.ax * g.h * s.usx * phx_up, g.ay * g.h * s.usy * phy_up
+        strain_sq = self._group_mean(0.5 * s.shear_rate * s.shear_rate)  # D':D' of the merged cut cells
+        s.theta = advance_granular_temperature(
+            s.theta, s.phi, dt, Qx, Qy, self._solid_divergence(), strain_sq, k_fs,
+            self._kt, g, index=self.index, phi_cfl=self.opt.phi_cfl,
+            wall=self.wall if self._jj_wall else None, wall_slip=self.wall_slip() if self._jj_wall else None,
+            linear_solver=self._theta_solver, rate_cap=self.shear_rate_cap,
+        )
+
+    def pressure_stiffness(self, phi, gamma) -> np.ndarray:
+        """``dp_s/dphi >= 0`` [Pa] by a one-sided difference (step 1e-7, kept below phi_max).
+        The last result is kept for the same ``phi``, ``gamma`` and Theta arrays (the step's
+        :meth:`time_step` and its implicit pressure correction ask for the same state; the solver
+        replaces these arrays, never writes into them)."""
+        key = (phi, gamma, self.state.theta)
+        last = self._stiffness_cache
+        if last is not None and all(x is y for x, y in zip(key, last[0])):
+            return last[1]
+        eps = 1e-7
+        p0 = self._state_pressure(phi, gamma)
+        p1 = self.pressure_of(np.minimum(phi + eps, self.phi_max - 1e-12), gamma)
+        stiff = np.maximum(p1 - p0, 0.0) / eps
+        self._stiffness_cache = (key, stiff)
+        return stiff
+
+    def _state_pressure(self, phi, gamma) -> np.ndarray:
+        """The closure's pressure at ``phi``, ``gamma`` and the state's Theta: the one of the last
+        :meth:`_stress` if it was of these arrays, else evaluated."""
+        raw = self._raw_pressure
+        if raw is not None and all(x is y for x, y in zip((phi, gamma, self.state.theta), raw[0])):
+            return raw[1]
+        return self.pressure_of(phi, gamma)
+
+    def wave_speed(self, phi, gamma) -> np.ndarray:
+        """``c = sqrt((dp_s/dphi)/rho_s)`` [m/s]."""
+        return np.sqrt(self.pressure_stiffness(phi, gamma) / self.rho_s)
+
+    def time_step(self) -> float:
+        s, g, o = self.state, self.grid, self.opt
+        act = g.active
+        # advective limit on the FACE velocities that carry fluxes (cell velocities of nearly empty
+        # cells carry no flux and are not limited); solid faces count where the upwind side holds
+        # solids above phi_cfl
+        solid = act & (s.phi > o.phi_cfl)
+        phx_up, phy_up = op.muscl_face_values(s.phi, s.usx, s.usy, g.ax, g.ay, False)
+        us_f = max(float(np.abs(s.usx)[(g.ax > 0) & (phx_up > o.phi_cfl)].max(initial=0.0)),
+                   float(np.abs(s.usy)[(g.ay > 0) & (phy_up > o.phi_cfl)].max(initial=0.0)))
+        uf_f = max(float(np.abs(s.ufx)[g.ax > 0].max(initial=0.0)), float(np.abs(s.ufy)[g.ay > 0].max(initial=0.0)))
+        umax = max(us_f, uf_f)
+        c = self.wave_speed(s.phi, self.pressure_shear_rate())
+        cmax = float(c[solid & (g.alpha >= o.acoustic_alpha_min)].max(initial=0.0))
+        # a rate-dependent solid pressure (eq11_shear: p ~ gamma_dot^2) acts as an explicit bulk
+        # viscosity zeta = dp/dgamma = 2 (p(gamma) - p(0))/gamma: diffusive limit rho phi h^2/(4 zeta);
+        # always on with the algebraic granular temperature, whose kinetic pressure follows the
+        # shear rate at once (zeta by a difference in the shear rate)
+        dt = o.dt_max
+        if o.rate_pressure_dt_limit or self._algebraic:
+            gam = s.shear_rate
+            with np.errstate(divide="ignore", invalid="ignore"):
+                if self._algebraic:
+                    zeta = np.where(solid, self._algebraic_rate_stiffness(), 0.0)
+                else:
+                    dp_rate = s.p_s - self.pressure_of(s.phi, np.zeros_like(gam))
+                    zeta = np.where(solid & (gam > 0), 2.0 * np.maximum(dp_rate, 0.0) / np.where(gam > 0, gam, 1.0), 0.0)
+                ratio = np.where(zeta > 0, self.rho_s * np.maximum(s.phi, o.phi_cfl) * g.h * g.h / (4.0 * zeta), np.inf)
+            dt = min(dt, float(ratio.min(initial=np.inf)))
+        if umax > 0:
+            dt = min(dt, o.courant * g.h / umax)
+        if cmax > 0:
+            # explicit solid pressure: a wave that the semi-implicit (symplectic) update resolves
+            # only for c dt/h < 1/sqrt(2) in 2D; the implicit (linearised) one is stable beyond, but
+            # its linearisation of a convex p_s(phi) holds only while a step compresses a cell by
+            # a fraction of its distance to phi_min: a few cells per wave passage
+            c_ac = o.acoustic_courant_implicit if o.implicit_solid_pressure else o.acoustic_courant
+            if o.implicit_solid_pressure and o.acoustic_courant_start_up > 0 and s.time < o.start_up_time:
+                # the start from rest (a dense bed under a turning wall) bursts at factors its
+                # rolling bed takes (kinetic theory on 004's drum: docs/models.md)
+                c_ac = min(c_ac, o.acoustic_courant_start_up)
+            dt = min(dt, c_ac * g.h / (umax + cmax))
+        return dt
+
+    def step(self, dt: float | None = None, *, refreshed: bool = False) -> float:
+        """Advance one time step (adaptive unless ``dt`` is given); returns the step used.
+        ``refreshed=True``: the caller has just called :meth:`refresh` on this state (the runner,
+        which needs it for :meth:`time_step`), so the closures are not evaluated a second time."""
+        s, g, o = self.state, self.grid, self.opt
+        act = g.active
+        h = g.h
+        V = np.where(act, g.volume, 1.0)
+        rho_s, rho_f = self.rho_s, self.rho_f
+        if not refreshed:
+            self.refresh()  # closures at the old state
+        if dt is None:
+            dt = self.time_step()
+        phi = s.phi
+        phie = np.maximum(phi, o.phi_res)
+        phif = 1.0 - phi
+        k_res = rho_s * o.phi_res / o.tau_res
+        K = np.where(act, self._drag_coefficient() + k_res, 0.0)
+        # end-wall friction: a point-implicit drag of the solids towards the rigid (wall) motion
+        Kw = np.where(act & (phi > o.phi_cfl),
+                      self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.urx, s.vs - self.ury)), 0.0)
+
+        # --- face forces (balanced; the true phi: no force on the solids of an empty cell) --------
+        phx, phy = op.face_average(phi, g.ax, g.ay)
+        phex, phey = op.face_average(phie, g.ax, g.ay)
+        pfx, pfy = op.face_average(phif, g.ax, g.ay)
+        kx, ky = op.face_average(K, g.ax, g.ay)
+        kwx, kwy = op.face_average(Kw, g.ax, g.ay)
+        gpx, gpy = op.face_gradients(s.p, g.ax, g.ay, h)
+        gsx, gsy = op.face_gradients(s.p_s, g.ax, g.ay, h)
+        fsx = -phx * gpx - gsx + phx * rho_s * self.g[0]
+        fsy = -phy * gpy - gsy + phy * rho_s * self.g[1]
+        ffx = -pfx * gpx + pfx * rho_f * self.g[0]
+        ffy = -pfy * gpy + pfy * rho_f * self.g[1]
+        openx, openy = g.ax > 0, g.ay > 0
+        for arr, mask in ((fsx, openx), (fsy, openy), (ffx, openx), (ffy, openy)):
+            arr[~mask] = 0.0
+        Fsx, Fsy = op.face_to_cell_mass_weighted(fsx, fsy, g.ax, g.ay, g.alpha, phie)
+        Ffx, Ffy = op.face_to_cell(ffx, ffy, g.ax, g.ay, g.alpha)
+
+        # --- explicit terms --------------------------------------------------------------------
+        phs_upx, phs_upy = op.muscl_face_values(phi, s.usx, s.usy, g.ax, g.ay, False)
+        pf_upx, pf_upy = op.muscl_face_values(phif, s.ufx, s.ufy, g.ax, g.ay, False)
+        Qsx, Qsy = g.ax * h * s.usx * phs_upx, g.ay * h * s.usy * phs_upy
+        Qfx, Qfy = g.ax * h * s.ufx * pf_upx, g.ay * h * s.ufy * pf_upy
+        adv_su = op.upwind_momentum_advection(s.us, Qsx, Qsy, g.alpha, h)
+        adv_sv = op.upwind_momentum_advection(s.vs, Qsx, Qsy, g.alpha, h)
+        adv_fu = op.upwind_momentum_advection(s.uf, Qfx, Qfy, g.alpha, h)
+        adv_fv = op.upwind_momentum_advection(s.vf, Qfx, Qfy, g.alpha, h)
+        visc_fu = op.laplacian_explicit(s.uf - self.urx, self.mu_f, g.ax, g.ay, g.alpha, h,
+                                        g.wall_area, g.wall_dist, g.wall_noslip)
+        visc_fv = op.laplacian_explicit(s.vf - self.ury, self.mu_f, g.ax, g.ay, g.alpha, h,
+                                        g.wall_area, g.wall_dist, g.wall_noslip)
+
+        # fluid viscosity point-implicit: the diagonal D q_i implicit, the neighbours explicit
+        # (unconditionally stable, also in the smallest cut cells)
+        Dv = self._fluid_visc_diag
+        visc_fu = visc_fu + Dv * (s.uf - self.urx)
+        visc_fv = visc_fv + Dv * (s.vf - self.ury)
+
+        # --- predictor: implicit drag (eliminated) + implicit solid stress -----------------------
+        # point-implicit upwind advection (diagonal w = inflow rate implicit)
+        w_s = rho_s * op.inflow_rate(Qsx, Qsy, g.alpha, h)
+        w_f = rho_f * op.inflow_rate(Qfx, Qfy, g.alpha, h)
+        A_s = phie * rho_s / dt + K + w_s + Kw
+        A_f = phif * rho_f / dt + K + Dv + w_f
+        bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + Fsx + Kw * self.urx
+        bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + Fsy + Kw * self.ury
+        bfu = phif * rho_f * s.uf / dt - rho_f * adv_fu + w_f * s.uf + Ffx + visc_fu + Dv * self.urx
+        bfv = phif * rho_f * s.vf / dt - rho_f * adv_fv + w_f * s.vf + Ffy + visc_fv + Dv * self.ury
+        A_eff = A_s - K * K / A_f
+        rsu = bsu + K * bfu / A_f
+        rsv = bsv + K * bfv / A_f
+        n = self.n
+        # cells below phi_cfl carry no meaningful stress: beyond them a tangential derivative is
+        # one-sided (a free surface), so phantom velocities never enter the bed's stress
+        eta_t = np.where(phi > o.phi_cfl, s.eta, 0.0)
+        etax, etay = op.face_harmonic(eta_t, g.ax, g.ay)
+        r, c, v = op.stress_matrix(self.index, n, g.ax, g.ay, h, etax, etay, g.wall_area, g.wall_dist,
+                                   self._solid_noslip, eta_t, self._jj_wall)
+        if self._jj_wall:  # partial slip: the Johnson-Jackson wall stress, point-implicit
+            r, c, v = self._wall_friction_triplets(r, c, v)
+        diag = (V * A_eff)[act]
+        rhs = np.concatenate([(V * (rsu - A_eff * self._srefx))[act], (V * (rsv - A_eff * self._srefy))[act]])
+        if self._wall_rhs is not None:
+            rhs = rhs + self._wall_rhs
+        if o.segregated_stress and not self._jj_wall:
+            sol = self._segregated_stress_solve(r, c, v, diag, rhs, etax, etay, eta_t)
+        else:
+            two_n = np.arange(2 * n)
+            sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
+                                                np.concatenate([v, diag, diag]), rhs)
+        us_star = np.zeros(g.shape); vs_star = np.zeros(g.shape)
+        us_star[act] = sol[:n] + self._srefx[act]
+        vs_star[act] = sol[n:] + self._srefy[act]
+        uf_star = np.where(act, (bfu + K * us_star) / A_f, 0.0)
+        vf_star = np.where(act, (bfv + K * vs_star) / A_f, 0.0)
+
+        # --- face velocities (momentum interpolation with the 2x2 drag-coupled inverse) ---------
+        def face_inverse(phs, phf, kk, kw):
+            a_s = phs * rho_s / dt + kk + kw
+            a_f = phf * rho_f / dt + kk
+            det = a_s * a_f - kk * kk
+            det = np.where(det > 0, det, 1.0)
+            return a_s, a_f, det
+
+        out = {}
+        cpress = {}
+        # the normal velocity component on every face, weighted by each phase's fraction; the
+        # normal component of the cells' face-force reconstruction
+        w_s, w_f = phie * self._interp_weight, phif * self._interp_weight
+        Us0_f = op.face_weighted_average_normal(us_star, vs_star, w_s, g.ax, g.ay)
+        Uf0_f = op.face_weighted_average_normal(uf_star, vf_star, w_f, g.ax, g.ay)
+        Fs_av = op.face_average_normal(Fsx, Fsy, g.ax, g.ay)
+        Ff_av = op.face_average_normal(Ffx, Ffy, g.ax, g.ay)
+        if o.face_memory > 0.0:
+            # carry the previous face-cell mismatch: U* += m (U^n - wavg(u^n)); m = 0 is the
+            # plain momentum interpolation, m -> 1 lets the face velocities keep their own history
+            mem_s = op.face_weighted_average_normal(s.us, s.vs, w_s, g.ax, g.ay)
+            mem_f = op.face_weighted_average_normal(s.uf, s.vf, w_f, g.ax, g.ay)
+            old_s, old_f = (s.usx, s.usy), (s.ufx, s.ufy)
+        for d, (ph_s, ph_f, kk, kw, fs, ff, aper) in enumerate((
+            (phex, pfx, kx, kwx, fsx, ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, g.ay)
+        )):
+            a_s, a_f, det = face_inverse(ph_s, ph_f, kk, kw)
+            dfs = fs - Fs_av[d]
+            dff = ff - Ff_av[d]
+            Us = Us0_f[d] + (a_f * dfs + kk * dff) / det
+            Uf = Uf0_f[d] + (kk * dfs + a_s * dff) / det
+            if o.face_memory > 0.0:
+                Us = Us + o.face_memory * (old_s[d] - mem_s[d])
+                Uf = Uf + o.face_memory * (old_f[d] - mem_f[d])
+            ph_t = phx if d == 0 else phy  # the true phi multiplies grad p (and weights the flux)
+            cs = (a_f * ph_t + kk * ph_f) / det
+            cf = (kk * ph_t + a_s * ph_f) / det
+            beta = ph_t * cs + ph_f * cf
+            open_ = aper > 0
+            cpress[d] = np.where(open_, a_f / det, 0.0)  # solid face velocity per unit face force
+            out[d] = (np.where(open_, Us, 0.0), np.where(open_, Uf, 0.0), np.where(open_, cs, 0.0),
+                      np.where(open_, cf, 0.0), np.where(open_, beta, 0.0))
+        Usx, Ufx, csx, cfx, bx = out[0]
+        Usy, Ufy, csy, cfy, by = out[1]
+        # the mixture flux uses the same face fractions as beta
+        Umx = phx * Usx + pfx * Ufx
+        Umy = phy * Usy + pfy * Ufy
+        div = op.divergence(Umx, Umy, g.ax, g.ay, g.alpha, h)
+        _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, bx, by)
+        P = self._face_solver.values(v)
+        # pure Neumann problem: pin the cell of the largest diagonal (adds its diagonal again)
+        dslot = self._face_solver.diagonal_slots()
+        pin = int(np.argmax(P[dslot]))
+        P[dslot[pin]] *= 2.0
+        dp_vec = self._face_solver.solve(P, -(V * div)[act])
+        dp = np.zeros(g.shape)
+        dp[act] = dp_vec
+        gdx, gdy = op.face_gradients(dp, g.ax, g.ay, h)
+        Usx = Usx - csx * gdx; Usy = Usy - csy * gdy
+        Ufx = Ufx - cfx * gdx; Ufy = Ufy - cfy * gdy
+        cux, cuy = op.face_to_cell(csx * gdx, csy * gdy, g.ax, g.ay, g.alpha)
+        fux, fuy = op.face_to_cell(cfx * gdx, cfy * gdy, g.ax, g.ay, g.alpha)
+        s.us = np.where(act, us_star - cux, 0.0); s.vs = np.where(act, vs_star - cuy, 0.0)
+        s.uf = np.where(act, uf_star - fux, 0.0); s.vf = np.where(act, vf_star - fuy, 0.0)
+        # small cut cells are slaved to their faces (their own momentum balance is unreliable)
+        sl = self._slaved
+        if sl.any():
+            for cu, cv, FX, FY in ((s.us, s.vs, Usx, Usy), (s.uf, s.vf, Ufx, Ufy)):
+                rx, ry = op.face_to_cell(FX, FY, g.ax, g.ay, g.alpha)
+                cu[sl] = rx[sl]
+                cv[sl] = ry[sl]
+        s.p = np.where(act, s.p + dp, 0.0)
+        s.usx, s.usy, s.ufx, s.ufy = Usx, Usy, Ufx, Ufy
+
+        # phantom solids (phi < phi_res, no mass to speak of) move with the fluid
+        ph = act & (phi < o.phi_res)
+        if ph.any():
+            s.us[ph] = s.uf[ph]
+            s.vs[ph] = s.vf[ph]
+            phx_ = ph & np.roll(ph, 1, axis=1)
+            phy_ = ph & np.roll(ph, 1, axis=0)
+            Usx = np.where(phx_, Ufx, Usx)
+            Usy = np.where(phy_, Ufy, Usy)
+            s.usx, s.usy = Usx, Usy
+
+        # --- solid fraction -----------------------------------------------------------------------
+        phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, h, dt, g.volume, g.group,
+                                               self.phi_max, o.limited)
+        if o.implicit_solid_pressure:
+            phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
+        s.phi = phi_adv
+        self._stop_solids_at_the_wall()
+        self._relax_pressure_shear_rate(dt)
+        if self._kt is not None and self._kt.temperature == "transport":
+            self._advance_temperature(dt, phi, np.where(act, K - k_res, 0.0))
+        s.time += dt
+        s.steps += 1
+        self.last_dt = dt
+        return dt
+
+    def _stop_solids_at_the_wall(self) -> None:
+        """No penetration of the solids' cell velocity in the cut cells at the drum wall: the
+        component of ``u_s`` along the wall's outward normal ``n``, where positive (into the wall),
+        is removed -- a perfectly inelastic normal impact, the wall taking that momentum. The wall
+        has no normal velocity (a circle turning about its axis, or a strip's resting wall). ``n``
+        is the drum's radial direction through the cell's wall point, not the cut chord's normal:
+        ``omega x r`` is exactly tangential to it, so a bed turning with the drum (or one at rest)
+        is left as it is.
+        The wall faces carry no flux, so nothing else stops it: in a nearly empty wall cell (no solid
+        pressure, no stress) the solids' cell velocity otherwise gathers gravity, reaching 2-3.5 m/s
+        into the wall at the toe of a 20 rpm cascade (mu(I), l/R = 1/20) though it carries no flux.
+        The bulk does not notice (angles unchanged to 0.01 deg, docs/models.md)."""
+        s = self.state
+        k = self._wall_cells
+        if k[0].size == 0:
+            return
+        nx_, ny_ = self._wall_normal
+        vn = np.maximum(s.us[k] * nx_ + s.vs[k] * ny_, 0.0)
+        s.us[k] -= vn * nx_
+        s.vs[k] -= vn * ny_
+
+    def _implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy):
+        """Linearised backward-Euler solid pressure: the solid flux answers the NEW pressure
+        ``p_s(phi^n) + (dp_s/dphi)(phi^{n+1} - phi^n)``; the old-pressure part is already in the
+        explicit update ``phi_adv``, the rest is a diffusion of the increment,
+        ``(V + dt L_D) dphi = V (phi_adv - phi^n)``, ``L_D`` the graph Laplacian of the face
+        coefficients ``D_f = a_f phi_f c_f (dp_s/dphi)_f`` (``c_f`` the solid face velocity per unit
+        face force, ``(dp_s/dphi)_f`` the smaller of the two cells': no coupling into a cell without
+        stiffness, e.g. across the free surface). Conservative (rows of ``L_D`` sum to 0) and
+        unconditionally stable: no acoustic time-step limit (OpenFOAM's implicit phase pressure).
+        The solid face and cell velocities get the matching correction, and the fluid the opposite
+        volume flux, so the mixture flux stays divergence free.
+        ``implicit_pressure_iterations > 1``: Picard iterations on the nonlinear backward Euler, the
+        stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
+        last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
+        in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
+        at ``c dt/h`` of 4-5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
+        slump, the second solve does not (docs/models.md)."""
+        s, g = self.state, self.grid
+        act = g.active
+        h = g.h
+        # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
+        # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
+        # nonzero shear-induced stiffness that would otherwise couple the whole drum)
+        live = act & (phi > self.opt.phi_cfl)
+        gamma_p = self.pressure_shear_rate()
+        stiff = np.where(live, self.pressure_stiffness(phi, gamma_p), 0.0)
+        V = np.where(act, g.volume, 1.0)
+        incr = np.zeros(g.shape)
+        solves = max(1, self.opt.implicit_pressure_iterations)
+        p0 = self._state_pressure(phi, gamma_p) if solves > 1 else None
+        for it in range(solves):
+            if it > 0:
+                # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
+                # under-predicts a compression's pressure), the tangent one where it is tiny
+                p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), gamma_p)
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    sec = np.maximum((p1 - p0) / incr, 0.0)
+                stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)
+            sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
+            sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
+            Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
+            Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
+            if not (Dx.any() or Dy.any()):
+                return phi_adv
+            _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
+            A = self._solid_pressure_solver.values(v * dt, V[act])
+            incr = np.zeros(g.shape)
+            incr[act] = self._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
+        # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
+        gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
+        dUx = -cpx * sx * gx
+        dUy = -cpy * sy * gy
+        s.usx = s.usx + dUx
+        s.usy = s.usy + dUy
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fx = np.where(pfx > 0, phx / np.where(pfx > 0, pfx, 1.0), 0.0)
+            fy = np.where(pfy > 0, phy / np.where(pfy > 0, pfy, 1.0), 0.0)
+        s.ufx = s.ufx - fx * dUx
+        s.ufy = s.ufy - fy * dUy
+        cu, cv = op.face_to_cell(dUx, dUy, g.ax, g.ay, g.alpha)
+        fu, fv = op.face_to_cell(fx * dUx, fy * dUy, g.ax, g.ay, g.alpha)
+        s.us = np.where(act, s.us + cu, 0.0)
+        s.vs = np.where(act, s.vs + cv, 0.0)
+        s.uf = np.where(act, s.uf - fu, 0.0)
+        s.vf = np.where(act, s.vf - fv, 0.0)
+        return np.where(act, phi + incr, 0.0)
+
+    def run(self, duration: float, max_steps: int = 10**7, callback=None) -> Fields:
+        """Advance by ``duration`` [s] (the last step shortened to land on it); ``callback(solver)``
+        after every step."""
+        t_end = self.state.time + duration
+        for _ in range(max_steps):
+            left = t_end - self.state.time
+            if left <= 1e-12 * max(t_end, 1.0):
+                break
+            self.refresh()
+            self.step(min(self.time_step(), left), refreshed=True)
+            if callback is not None:
+                callback(self)
+        self.refresh()
+        return self.state
+
+    # ------------------------------------------------------------------------------------------
+    # diagnostics
+    # ------------------------------------------------------------------------------------------
+    def max_solid_speed(self, phi_min: float = 1e-3) -> float:
+        s = self.state
+        m = self.grid.active & (s.phi > phi_min)
+        return float(np.hypot(s.us, s.vs)[m].max(initial=0.0))
+
+    def max_fluid_speed(self) -> float:
+        s = self.state
+        return float(np.hypot(s.uf, s.vf)[self.grid.active].max(initial=0.0))

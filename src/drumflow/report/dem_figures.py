@@ -1,0 +1,116 @@
+"""Figures of a DEM run (makers for :class:`drumflow.core.result.ModelResult.figures`).
+
+* ``dem_end_view``: the last snapshot seen along the drum axis (from +z): particle centres on the
+  x-y plane coloured by speed |v| [m/s], the drum circle, the lifters at that time, and the
+  measured mid-chord free-surface line with its dynamic angle when the measurement gives one.
+* ``dem_time_series``: the torque the charge exerts on the drum [N m] (the chunk means the engine
+  records; the power draw is -torque * omega) and the kinetic energy of the charge [J] at the
+  snapshots.
+
+Both are cheap: one scatter of at most ``MAX_POINTS`` particles (a random subset beyond that), drawn
+back to front (increasing z), and two line plots.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+#: most particles drawn in the end view
+MAX_POINTS = 50_000
+
+
+def snapshot_kinetic_energy(paths, density: float) -> tuple[np.ndarray, np.ndarray]:
+    """(time [s], kinetic energy [J]) of the charge at each snapshot file (translation + rotation of
+    spheres of the given density)."""
+    t, ke = [], []
+    for p in paths:
+        with np.load(p) as z:
+            a = z["radius"]
+            m = density * 4.0 / 3.0 * math.pi * a**3
+            e = 0.5 * np.sum(m * np.sum(z["velocity"] ** 2, axis=1))
+            e += 0.5 * np.sum(0.4 * m * a * a * np.sum(z["angular_velocity"] ** 2, axis=1))
+            t.append(float(z["time"]))
+            ke.append(float(e))
+    return np.array(t), np.array(ke)
+
+
+def draw_end_view(path: Path, dpi: int, snapshot: Path, radius_m: float, omega_rad_s: float, speed_rpm: float,
+                  chord=None, angle_deg: float | None = None, lifters=None) -> None:
+    """The end-view figure (module docstring); ``chord`` a :class:`drumflow.measure.surface.ChordFit`
+    in drum coordinates (x, y about the axis), ``lifters`` (count, height, thickness) or None."""
+    from matplotlib.patches import Circle, Polygon
+
+    from drumflow.report.figures import new_figure, save_figure
+
+    with np.load(snapshot) as z:
+        pos = np.array(z["position"])
+        vel = np.array(z["velocity"])
+        rad = np.array(z["radius"])
+        t = float(z["time"])
+    if pos.shape[0] > MAX_POINTS:
+        keep = np.random.default_rng(0).choice(pos.shape[0], MAX_POINTS, replace=False)
+        pos, vel, rad = pos[keep], vel[keep], rad[keep]
+    order = np.argsort(pos[:, 2], kind="stable")
+    pos, vel, rad = pos[order], vel[order], rad[order]
+    speed = np.linalg.norm(vel, axis=1)
+    fig = new_figure(6.4, 5.6)
+    ax = fig.add_subplot(1, 1, 1)
+    R = radius_m
+    vmax = float(np.percentile(speed, 99.5)) if speed.size else 1.0
+    sc = ax.scatter(pos[:, 0], pos[:, 1], s=1.0, c=speed, cmap="viridis", vmin=0.0, vmax=max(vmax, 1e-12),
+                    linewidths=0.0, rasterized=True)
+    fig.colorbar(sc, ax=ax, label="speed |v| [m/s]", shrink=0.85)
+    ax.add_patch(Circle((0.0, 0.0), R, fill=False, color="k", lw=1.2))
+    if lifters is not None and lifters[0] > 0:
+        n, h, th = lifters
+        for k in range(n):
+            a = 2.0 * math.pi * k / n + omega_rad_s * t
+            er = np.array([math.cos(a), math.sin(a)])
+            et = np.array([-math.sin(a), math.cos(a)])
+            corners = [(R - h) * er - 0.5 * th * et, R * er - 0.5 * th * et, R * er + 0.5 * th * et,
+                       (R - h) * er + 0.5 * th * et]
+            ax.add_patch(Polygon(corners, closed=True, color="0.3"))
+    title = f"end view at t = {t:.3g} s, {speed_rpm:.3g} rpm"
+    if chord is not None:
+        x0, x1 = chord.x_ends
+        ax.plot([x0, x1], [chord.intercept + chord.slope * x0, chord.intercept + chord.slope * x1], "r--", lw=1.2,
+                label="free surface (mid-chord fit)")
+        ax.legend(loc="upper right", fontsize=8)
+    if angle_deg is not None and math.isfinite(angle_deg):
+        title += f", dynamic angle {angle_deg:.1f} deg"
+    ax.set_title(title, fontsize=10)
+    ax.set_aspect("equal")
+    ax.set_xlim(-1.1 * R, 1.1 * R)
+    ax.set_ylim(-1.1 * R, 1.1 * R)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    # marker area [points^2] from the particle diameter at the laid-out axes' scale
+    fig.canvas.draw()
+    pts_per_m = ax.get_window_extent().width / fig.dpi * 72.0 / (2.2 * R)
+    sc.set_sizes((2.0 * rad * pts_per_m) ** 2)
+    save_figure(fig, path, dpi=dpi)
+
+
+def draw_time_series(path: Path, dpi: int, torque_t: np.ndarray, torque: np.ndarray, ke_t: np.ndarray,
+                     ke: np.ndarray, omega_rad_s: float) -> None:
+    """Torque on the drum and kinetic energy against time (module docstring)."""
+    from drumflow.report.figures import new_figure, save_figure
+
+    fig = new_figure(7.0, 5.0)
+    ax1 = fig.add_subplot(2, 1, 1)
+    ax1.plot(torque_t, torque, lw=1.0)
+    ax1.axhline(0.0, color="0.6", lw=0.6)
+    ax1.set_ylabel("torque on drum [N m]")
+    if torque.size:
+        half = torque_t >= 0.5 * torque_t.max()
+        mean = float(np.mean(torque[half])) if half.any() else float(np.mean(torque))
+        ax1.set_title(f"mean over the second half {mean:.3g} N m (power draw {-mean * omega_rad_s:.3g} W)",
+                      fontsize=10)
+    ax2 = fig.add_subplot(2, 1, 2, sharex=ax1)
+    ax2.plot(ke_t, ke, "o-", ms=3, lw=1.0, color="C1")
+    ax2.set_ylabel("kinetic energy [J]")
+    ax2.set_xlabel("time [s]")
+    save_figure(fig, path, dpi=dpi)

@@ -1,0 +1,55 @@
+"""End-wall friction of the 2D cross-section (drumflow.models.continuum.closures.end_walls): hand values of
+eqs (1)-(2), and the settings -> closure wiring (the material's wall friction by default)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from drumflow.models.continuum import ContinuumSettings, build_closures
+from drumflow.models.continuum.closures.end_walls import CoulombEndWalls, NoEndWalls
+from drumflow.case.materials import get_fluid, get_material
+
+GLASS, AIR = get_material("glass"), get_fluid("air")
+
+
+def test_coefficient_and_force_match_hand_values():
+    """mu_w = 0.4, L = 0.03 m, p_s = 150 Pa, u' = (0.3, -0.4) m/s (|u'| = 0.5), u_reg = 1e-4:
+    K_w = 2 * 0.4 * 150 / (0.03 * sqrt(0.25 + 1e-8)) = 7999.99984 kg/(m^3 s); the force is
+    -K_w u', of magnitude 2 mu_w p_s / L = 4000 N/m^3 (to 2e-8) against the relative motion."""
+    ew = CoulombEndWalls(friction=0.4, length=0.03, velocity_reg=1e-4)
+    k = ew.coefficient(150.0, 0.5)
+    assert k == pytest.approx(2 * 0.4 * 150 / (0.03 * math.sqrt(0.25 + 1e-8)), rel=1e-14)
+    fx, fy = ew.force(150.0, 0.3, -0.4)
+    assert math.hypot(fx, fy) == pytest.approx(4000.0, rel=1e-7)
+    assert fx < 0 < fy
+    # no pressure, no friction; a negative pressure is treated as none
+    assert ew.coefficient(np.array([0.0, -5.0]), 0.1).tolist() == [0.0, 0.0]
+
+
+def test_regularised_force_vanishes_with_the_relative_velocity():
+    """|f| = (2 mu_w p / L) |u'| / sqrt(|u'|^2 + u_reg^2): linear below u_reg, Coulomb above."""
+    ew = CoulombEndWalls(friction=0.5, length=0.02, velocity_reg=1e-3)
+    full = 2 * 0.5 * 100.0 / 0.02
+    for u in (1e-6, 1e-3, 1e-1):
+        fx, _ = ew.force(100.0, u, 0.0)
+        assert -fx == pytest.approx(full * u / math.sqrt(u * u + 1e-6), rel=1e-12)
+
+
+def test_settings_build_the_end_walls_from_the_material_and_the_drum_length():
+    cs = build_closures(ContinuumSettings(), GLASS, AIR, drum_length_m=0.03)
+    assert isinstance(cs.end_walls, CoulombEndWalls)
+    assert (cs.end_walls.friction, cs.end_walls.length) == (GLASS.wall_friction, 0.03)
+    cs = build_closures(ContinuumSettings(end_wall_friction=0.25), GLASS, AIR, drum_length_m=0.05)
+    assert (cs.end_walls.friction, cs.end_walls.length) == (0.25, 0.05)
+    assert isinstance(build_closures(ContinuumSettings(end_walls="none"), GLASS, AIR, drum_length_m=0.03).end_walls,
+                      NoEndWalls)
+    # without a length (a bare cross-section) there is nothing to rub on
+    assert isinstance(build_closures(ContinuumSettings(), GLASS, AIR).end_walls, NoEndWalls)
+
+
+@pytest.mark.parametrize("kw", [dict(length=0.0), dict(friction=-0.1), dict(velocity_reg=0.0)])
+def test_invalid_end_walls_are_refused(kw):
+    args = dict(friction=0.4, length=0.03, velocity_reg=1e-4) | kw
+    with pytest.raises(ValueError):
+        CoulombEndWalls(**args)

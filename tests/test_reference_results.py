@@ -1,0 +1,39 @@
+"""The physics of the reference cases is unchanged by refactors: each case of
+``tests/reference/reference_cases.py`` run now equals what ``make_reference.py`` recorded (metrics to
+1e-9 relative, the analytic pattern to 1e-12, the DEM drum's final particle arrays bit for bit with
+one thread and a fixed seed)."""
+
+from __future__ import annotations
+
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE / "reference"))
+
+from reference_cases import assert_metrics_equal, comparable_metrics, run_reference  # noqa: E402
+
+DATA = HERE / "data" / "reference"
+
+
+def _expected(name):
+    return json.loads((DATA / f"{name}.json").read_text())
+
+
+@pytest.mark.parametrize("name, rtol", [("default_continuum", 1e-9), ("table1_steel_coarse", 1e-9),
+                                        ("analytic_default", 1e-12)])
+def test_reference_case_metrics_are_unchanged(name, rtol, tmp_path):
+    metrics, _ = run_reference(name, tmp_path)
+    assert_metrics_equal(comparable_metrics(metrics), _expected(name), rtol)
+
+
+def test_dem_reference_drum_is_bit_identical(tmp_path):
+    metrics, arrays = run_reference("dem_small", tmp_path)
+    assert_metrics_equal(comparable_metrics(metrics), _expected("dem_small"), 1e-9)
+    with np.load(DATA / "dem_small.npz") as ref:
+        for key in ref.files:
+            np.testing.assert_array_equal(arrays[key], ref[key], err_msg=key)
