@@ -1,7 +1,7 @@
 """Wall motion of the continuum solver: a rigid wall that translates and rotates about the drum axis.
 
 The drum wall turns at ``omega`` [rad/s] about the origin (positive counter-clockwise seen from +z,
-SPEC.md conventions): its velocity at ``(x, y)`` is ``U + omega e_z x r = (U_x - omega y,
+the right-hand rule about the drum axis): its velocity at ``(x, y)`` is ``U + omega e_z x r = (U_x - omega y,
 U_y + omega x)``. The same rigid field, extended over the whole domain, is stress free
 (``D = 0``), so the solver writes the viscous stress on the deviation ``u - u_rigid``, which is
 zero on a no-slip wall (``homogeneous Dirichlet``): a drum turning as a solid body carries no

@@ -1,8 +1,8 @@
 """Angles: the one place where a friction angle typed in degrees becomes radians.
 
-Case files and settings carry angles in degrees (SPEC.md "Conventions"); every closure formula works
-in radians. A friction angle used in degrees where radians were meant is a known bug of other codes
-(REFERENCES.md, sedFoam), so every conversion in :mod:`drumflow.models.continuum.closures` goes through
+Case files and settings carry angles in degrees (where a person types them); every closure formula
+works in radians. A friction angle used in degrees where radians were meant is a known bug of other
+codes (sedFoam), so every conversion in :mod:`drumflow.models.continuum.closures` goes through
 :func:`friction_angle_rad`, which also refuses values that cannot be a friction angle in degrees.
 """
 

@@ -1,5 +1,5 @@
 """The small interface every closure implements, whose defaults do nothing, and the sum of solid
-stresses (Oceananigans-style closure tuples, ARCHITECTURE.md).
+stresses (closure tuples in the manner of Oceananigans.jl).
 
 A closure is a frozen dataclass holding its parameters (SI, angles already in radians or as
 ``sin``/``tan``); the Python object validates and packs them, and exposes the Numba ufuncs
@@ -28,6 +28,8 @@ from dataclasses import dataclass, field
 from typing import ClassVar
 
 import numpy as np
+
+from drumflow.models.continuum.closures._numba import ufunc
 
 
 @dataclass(frozen=True)
@@ -167,6 +169,13 @@ class SolidStressSum(SolidStressClosure):
         return out
 
 
+@ufunc(5)
+def no_drag(phi_s, slip, d, rho_f, mu_f):
+    """``K = 0``: the phases do not exchange momentum (tests, or a vacuum); the kernel of the
+    default :class:`DragClosure` (the drag laws are in :mod:`.drag`)."""
+    return 0.0
+
+
 @dataclass(frozen=True)
 class DragClosure:
     """Interphase momentum exchange: ``K_fs = kernel(phi_s, |u_f - u_s|, d, rho_f, mu_f)``.
@@ -182,9 +191,7 @@ class DragClosure:
 
     @property
     def kernel(self):
-        from drumflow.models.continuum.closures import drag
-
-        return drag.no_drag
+        return no_drag
 
     def coefficient(self, phi_s, slip) -> np.ndarray:
         """K_fs [kg/(m^3 s)] at solid fraction ``phi_s`` and slip ``|u_f - u_s|`` [m/s]."""

@@ -29,7 +29,7 @@ Interpretations
 ---------------
 * 001 eq 8 writes the two branches with their conditions swapped (Wen-Yu for ``phi_s <= 0.2``
   written with an Ergun-like body, and the other way round) and with ``(1 - phi_s)^-1.65`` in the
-  dilute branch; SPEC.md "Known traps": we use Gidaspow's form, 004 eq 9.
+  dilute branch: we use Gidaspow's form, 004 eq 9 (Ergun for ``phi_f <= 0.8``, Wen-Yu above).
 * 004 eq 10 writes ``C_D = 24/(phi_f Re_s) [1 + 0.15 (phi_f Re_s)^0.687]`` while its eq 11 already
   puts ``phi_f`` into ``Re``; applying ``phi_f`` twice is a transcription slip. We put ``phi_f`` into
   ``Re`` once (002 eq 20) and use ``C_D(Re)`` of 002 eq 19.
@@ -50,8 +50,12 @@ Interpretations
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 from drumflow.models.continuum.closures._numba import ufunc
+from drumflow.models.continuum.closures.base import DragClosure, no_drag  # noqa: F401 (no_drag: K = 0)
+
 
 #: fluid fraction at which Gidaspow switches from Ergun (<=) to Wen-Yu (>)
 ERGUN_WEN_YU_SWITCH = 0.8
@@ -127,18 +131,7 @@ def schiller_naumann(phi_s, slip, d, rho_f, mu_f):
     return 0.75 * drag_coefficient_times_re(re) * mu_f * ps / (d * d)
 
 
-@ufunc(5)
-def no_drag(phi_s, slip, d, rho_f, mu_f):
-    """``K = 0``: the phases do not exchange momentum (tests, or a vacuum)."""
-    return 0.0
-
-
 # --- closure objects (registry rows) -----------------------------------------------------------
-
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-from drumflow.models.continuum.closures.base import DragClosure  # noqa: E402
 
 
 @dataclass(frozen=True)

@@ -6,8 +6,8 @@ angles enter as ``sin(phi)`` computed once from degrees by :func:`.angles.sin_fr
 
 Frictional pressure
 -------------------
-Johnson-Jackson, 002 eq 31 (OpenFOAM defaults, REFERENCES.md: Fr = 0.05 Pa, n = 2, p = 5,
-phi_min_fr = 0.5)::
+Johnson-Jackson, 002 eq 31 (the defaults of OpenFOAM's kineticTheory tutorial: Fr = 0.05 Pa,
+n = 2, p = 5, phi_min_fr = 0.5)::
 
     p_fr = Fr (phi - phi_min_fr)^n / (phi_max - phi)^p        (0 below phi_min_fr)
 
@@ -26,7 +26,7 @@ coefficient is ``mu_eff = |tau| / p`` with ``p`` the solid pressure that acts on
   the solid pressure ``p_s`` (kinetic + frictional, option ``viscosity_pressure = "total"``, the
   default); OpenFOAM uses the frictional pressure alone (``"frictional"``). A bed held only by this
   stress stands at most at ``atan(sin(phi))``: 25.5 deg for phi = 28.5 deg, well below the
-  31-39 deg the drums of 001 show (SPEC.md "Known traps"); to reach a repose angle theta it needs
+  31-39 deg the drums of 001 show (Chen et al. 2024, Table I); to reach a repose angle theta it needs
   ``phi = asin(tan(theta))`` (41.8 deg for theta = 33.7 deg). Regularised as
   ``p sin(phi) / sqrt(gamma_dot^2 + gamma_reg^2)``, capped at ``eta_max``.
 * Johnson-Jackson, 002 eq 30: printed as ``mu_fr = p_fr sin(phi)``, which has units of a stress,
@@ -46,8 +46,14 @@ coefficient is ``mu_eff = |tau| / p`` with ``p`` the solid pressure that acts on
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
 
 from drumflow.models.continuum.closures._numba import ufunc
+from drumflow.models.continuum.closures.angles import sin_friction_angle
+from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure
 
 
 @ufunc(7)
@@ -118,13 +124,6 @@ def max_slope_angle_deg(friction_coefficient: float) -> float:
 
 # --- closure objects (registry rows) -----------------------------------------------------------
 
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from drumflow.models.continuum.closures.angles import sin_friction_angle  # noqa: E402
-from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure  # noqa: E402
 
 PRESSURE_LAWS = ("johnson_jackson", "schaeffer", "none")
 

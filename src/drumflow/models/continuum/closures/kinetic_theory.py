@@ -94,8 +94,14 @@ below the 0.6-0.8 of a drum's angle of repose, which is why a frictional part is
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
 
 from drumflow.models.continuum.closures._numba import ufunc
+from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure
+
 
 SQRT_PI = math.sqrt(math.pi)
 
@@ -250,12 +256,6 @@ def simple_shear_friction(phi, e, phi_max, gap_min):
 
 # --- closure object (registry row) -------------------------------------------------------------
 
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure  # noqa: E402
 
 TEMPERATURE_MODES = ("transport", "algebraic")
 

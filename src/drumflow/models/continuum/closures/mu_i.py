@@ -44,7 +44,8 @@ Friction coefficient, 001 eq 14::
 
 evaluated as ``mu_s + (mu_d - mu_s) I / (I0 + I)`` (the same, finite at I = 0 and I = inf):
 ``mu -> mu_s`` as ``I -> 0`` and ``mu -> mu_d`` as ``I -> inf``. mu_s = tan(theta_stop),
-mu_d = tan(theta_start) (SPEC.md trap: mu_d > mu_s); I0 = 0.279 (Jop et al. 2006) by default.
+mu_d = tan(theta_start) (so mu_d > mu_s: mu_s is the limit at I -> 0); I0 = 0.279 (Jop et al. 2006,
+not given by 001) by default.
 
 Effective viscosity (001 eq 6 with ``eta_s = mu(I) p_s / gamma_dot``), regularised::
 
@@ -59,8 +60,8 @@ regularised law has no true yield stress, a bed on a slope steeper than atan(mu_
 it creeps at a rate ``~ gamma_reg tau / (mu_s p_s)`` -- tighten ``gamma_reg`` until the answer does
 not change.
 
-Pressure in the dilated flowing layer (SPEC.md "Known traps")
--------------------------------------------------------------
+Pressure in the dilated flowing layer
+-------------------------------------
 Eq 11 vanishes below phi_min = 0.57, so ``mu(I) p_s`` -- all the friction of the flowing layer --
 vanishes wherever the layer dilates below 0.57. The option ``eq11_shear`` (default) adds the
 shear-induced (Bagnold) pressure implied by a dilatancy law ``phi(I) = phi_c / (1 + b I)``::
@@ -82,8 +83,14 @@ keeps eq 11 alone, for comparison with 001.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import numpy as np
 
 from drumflow.models.continuum.closures._numba import ufunc
+from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure
+
 
 #: 001 eq 11 constants
 PHI_MIN_EQ11 = 0.57
@@ -168,13 +175,6 @@ def shear_stress(shear_rate, p_s, d, rho_s, mu_s, mu_d, i0, shear_rate_reg, eta_
 
 
 # --- closure object (registry row) -------------------------------------------------------------
-
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-import numpy as np  # noqa: E402
-
-from drumflow.models.continuum.closures.base import SolidState, SolidStressClosure  # noqa: E402
 
 
 @dataclass(frozen=True)

@@ -23,7 +23,8 @@ wall cell), ``tan(delta)`` the particle-wall friction coefficient (the material'
 The sign function is regularised as ``u / sqrt(u^2 + u_reg^2)`` (``u_reg`` a parameter; 0 gives
 the exact sign with ``sign(0) = 0``), so zero slip gives zero stress. Friction it imposes: at most
 ``tan(delta)`` times ``N_f``, plus a collisional drag proportional to the slip; a bed whose wall
-friction is below the critical value of the slipping regime slips (REFERENCES.md "Regimes").
+friction is below the critical value of the slipping regime slips (a torque balance on the rigid
+bed, :func:`drumflow.models.analytic.regimes.critical_wall_friction`).
 With mu(I) there is no Theta (pass 0, or an algebraic Theta): only the Coulomb part acts.
 
 Matching granular-energy condition (Johnson & Jackson 1987, the Robin condition)::
@@ -39,8 +40,12 @@ the solver imposes ``kappa dTheta/dn = q_w`` (``-kappa grad Theta . n = -q_w``).
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import ClassVar
 
 from drumflow.models.continuum.closures._numba import ufunc
+from drumflow.models.continuum.closures.base import NoSlipWall, WallClosure  # noqa: F401
+
 
 JJ_SLIP_COEFF = math.pi * math.sqrt(3.0) / 6.0
 JJ_DISSIPATION_COEFF = math.pi * math.sqrt(3.0) / 4.0
@@ -82,11 +87,6 @@ def johnson_jackson_equilibrium_temperature(u_slip, specularity, e_wall):
 
 
 # --- closure objects (registry rows) -----------------------------------------------------------
-
-from dataclasses import dataclass  # noqa: E402
-from typing import ClassVar  # noqa: E402
-
-from drumflow.models.continuum.closures.base import NoSlipWall, WallClosure  # noqa: E402,F401
 
 
 @dataclass(frozen=True)
