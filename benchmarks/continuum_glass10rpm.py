@@ -88,7 +88,7 @@ def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
         closure = f"mu_i/{s.pressure_model}/end_walls={s.end_walls}/drag={s.drag}"
     else:
         closure = f"kinetic_theory/{s.frictional}/theta={s.granular_temperature}/drag={s.drag}"
-    closure += f"/stress_solve={s.stress_solve}/acoustic_courant={solver.opt.acoustic_courant_implicit:g}"
+    closure += f"/stress_solve={s.numerics.stress_solve}/acoustic_courant={solver.opt.acoustic_courant_implicit:g}"
     print(f"case: glass10rpm, closure {closure}, start {args.start}, mesh l/R = 1/{case.drum.radius_m / grid.h:.4g} "
           f"(h = {1e3 * grid.h:.3g} mm), {grid.nx} x {grid.ny} cells, {grid.n_active} active, fill {fill:.4f}")
     numba.set_num_threads(1)

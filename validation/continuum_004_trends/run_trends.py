@@ -77,10 +77,19 @@ def parse_value(text):
 
 
 def case_dict(e, rpm, mesh, duration, out, overrides=None):
+    """The case of one run; an override of a numerical key (``cut_cell_merge_alpha``, or spelled
+    ``numerics.cut_cell_merge_alpha``) goes into [model.continuum.numerics]."""
+    from drumflow.case.continuum import NUMERICS_KEYS
+
     cont = dict(BASE_SETTINGS)
     cont.update({"restitution_coefficient": e, "cell_size_over_radius": 1.0 / mesh, "duration_s": duration,
                  "stop_at_steady": True, "steady_settle_s": 1.0, "progress": False})
-    cont.update(overrides or {})
+    for key, value in (overrides or {}).items():
+        key = key.removeprefix("numerics.")
+        if key in NUMERICS_KEYS:
+            cont.setdefault("numerics", {})[key] = value
+        else:
+            cont[key] = value
     return {
         "drum": {"radius_m": R_004},
         "material": {"name": "soybean"},
@@ -374,7 +383,8 @@ def main():
     ap.add_argument("--only", nargs="*", default=None, help="run only these names")
     ap.add_argument("--figure-only", action="store_true", help="redraw trends.png from table.csv and profiles.csv")
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE",
-                    help="override a [model.continuum] key of every run (e.g. internal_friction_angle_deg=35)")
+                    help="override a [model.continuum] key of every run (e.g. internal_friction_angle_deg=35; "
+                         "a key of [model.continuum.numerics] such as cut_cell_merge_alpha=0.01 goes there)")
     ap.add_argument("--outdir", default=None, help="folder for the tables, profiles, figure and out/ (default: here)")
     args = ap.parse_args()
     global OUTDIR

@@ -3,7 +3,7 @@
 mu(I) has no viscosity at zero shear rate; drumflow regularises it as
 ``eta = mu(I) p_s / sqrt(gamma_dot^2 + gamma_reg^2)`` (:mod:`drumflow.models.continuum.closures.mu_i`), so a
 bed at rest is a very viscous fluid, not a solid. This script runs the 001 glass drum (dry, 10 rpm,
-fill 0.25) with ``shear_rate_reg_per_s`` = 10, 1, 0.1, 0.01, 1e-3 (the default) and 1e-4 1/s and tabulates
+fill 0.25) with ``numerics.shear_rate_reg_per_s`` = 10, 1, 0.1, 0.01, 1e-3 (the default) and 1e-4 1/s and tabulates
 the dynamic angle, the flowing depth, the surface speed and the creep of the passive bed (its
 mean drum-frame speed), with the change from one row to the next. Converged: the angle and depth
 stop changing (within the steady-state scatter, ~0.3 deg) as gamma_reg falls.
@@ -55,7 +55,7 @@ def run_one(reg: float, mesh: float, duration: float) -> dict:
         "operation": {"speed_rpm": 10.0, "fill": 0.25},
         "model": {"kind": "continuum", "continuum": {
             "cell_size_over_radius": 1.0 / mesh, "duration_s": duration, "stop_at_steady": True,
-            "steady_settle_s": 1.0, "progress": False, "shear_rate_reg_per_s": reg}},
+            "steady_settle_s": 1.0, "progress": False, "numerics": {"shear_rate_reg_per_s": reg}}},
         "output": {"directory": str(out), "figures": False},
     })
     t0 = time.time()

@@ -1,38 +1,168 @@
-"""``[model.continuum]`` of a case file: the closure names and their parameters, validated.
+"""``[model.continuum]`` of a case file: the physics a user sets, and its ``numerics`` table.
+
+The keys are split in two. ``[model.continuum]`` holds what a user chooses about the physics and
+the run: the closures (names from :mod:`drumflow.case.closure_registry`) and their parameters,
+the mesh, the simulated time and output, the initial bed, and the run control (progress,
+checkpoints, steady-state detection, guards). ``[model.continuum.numerics]``
+(:class:`ContinuumNumerics`) holds how the equations are advanced and regularised -- the Courant
+numbers, the time-step limit, the implicit or explicit coupling of the solid pressure, the
+start-up factor, the Picard count, the stress solve, the cut-cell merge threshold and the
+regularisations of the viscosities -- choices that leave a converged steady state unchanged; most
+users never set them. A numerics key written in ``[model.continuum]`` itself is refused with the
+table it belongs to.
+
+Numerics whose best value depends on the solid-stress closure are ``None`` by default and take
+the closure's value from :data:`CLOSURE_DEFAULTS`, the one table of them
+(:func:`drumflow.models.continuum.setup.numerical_setting` reads it when a run is set up).
 
 Every field has a default, bounds and a description; unknown keys are errors (``extra="forbid"``).
-A field left ``None`` takes the material's value when the closures are built
-(:func:`.registry.build_closures`): ``inertial_number_i0``, ``restitution_coefficient``,
-``internal_friction_angle_deg``, ``wall_friction``, ``wall_restitution``. ``frictional = None``
-resolves to ``"schaeffer"`` with kinetic theory and ``"none"`` with mu(I), and is written back
-resolved. Angles are in degrees here; they become radians only in :mod:`.angles`.
+A physics field left ``None`` takes the material's value when the closures are built
+(:func:`drumflow.models.continuum.closures.registry.closure_inputs`): ``inertial_number_i0``,
+``restitution_coefficient``, ``internal_friction_angle_deg``, ``wall_friction``,
+``wall_restitution``, ``end_wall_friction``. ``frictional = None`` resolves to ``"schaeffer"`` with
+kinetic theory and ``"none"`` with mu(I), and is written back resolved. Angles are in degrees
+here; they become radians only in :mod:`drumflow.models.continuum.closures.angles`.
+
+The mesh must hold a flowing layer: ``cell_size_over_radius`` at most
+:data:`COARSEST_CELL_SIZE_OVER_RADIUS` (1/8). The mu(I) flowing-layer estimate
+(:func:`drumflow.models.analytic.scaling.flowing_depth_estimate_m`, thin-layer mass balance with
+a uniform-I Bagnold profile) puts the thinnest layer of Chen et al. (2024)'s Table I drums (R = 75
+mm, fill 0.25, 5 rpm, 2 mm beads, dry) at delta = 9.7-9.8 mm = 0.13 R: at l/R = 1/8 that layer
+spans one cell above the solid-body bed (and the bed, 0.6 R deep at its centre, five); a coarser
+mesh puts the whole layer inside one cell, where no velocity profile across it exists. A fixed
+bound, not one per case: it holds at every speed and for every material of the library, and the
+fast test meshes (1/8, 1/10) stay allowed; Chen et al. (2024)'s converged mesh is 1/37.5.
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+
+from drumflow.case.closure_registry import closure_names
+
+#: coarsest mesh l/R that holds a flowing layer (see the module docstring)
+COARSEST_CELL_SIZE_OVER_RADIUS = 1.0 / 8.0
+
+#: numerical settings whose default depends on the solid-stress closure: key of
+#: [model.continuum.numerics] -> {solid_stress: default}; a solid stress without a column takes
+#: mu_i's. Each value was measured on the default drum and on Taghizadeh et al.'s (004) soybean
+#: drum (docs/models/continuum.md, "Coupling and time step" and the grid's "Cell merging of the
+#: slivers").
+CLOSURE_DEFAULTS: dict[str, dict[str, float]] = {
+    "max_time_step_s": {"kinetic_theory": 2.5e-3, "mu_i": 2e-3},        # dt_max [s]
+    "acoustic_courant_implicit": {"kinetic_theory": 6.0, "mu_i": 8.0},  # c dt/h of the implicit solid pressure
+    "acoustic_courant_start_up": {"kinetic_theory": 4.0, "mu_i": 8.0},  # the same during the first start_up_s
+    "cut_cell_merge_alpha": {"kinetic_theory": 0.01, "mu_i": 0.0},      # cut cells below this share a neighbour's phi
+    "implicit_pressure_iterations": {"kinetic_theory": 2, "mu_i": 1},   # Picard solves of the implicit pressure
+}
+
+DragName = Literal[closure_names("drag")]
+SolidStressName = Literal[closure_names("solid_stress")]
+FrictionalName = Literal[closure_names("frictional")]
+WallName = Literal[closure_names("wall")]
+EndWallsName = Literal[closure_names("end_walls")]
+
+
+class ContinuumNumerics(BaseModel):
+    """How the continuum equations are advanced and regularised (``[model.continuum.numerics]``):
+    time-step limits and Courant numbers, the solid-pressure coupling and its start-up, Picard
+    iterations, the stress solve, cut-cell merging, the regularisations of the viscosities. Keys
+    left absent take their solid-stress closure's default (the one table ``CLOSURE_DEFAULTS`` of
+    drumflow.case.continuum)."""
+
+    model_config = ConfigDict(extra="forbid", validate_default=True)
+
+    courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number u dt/h (001: 0.8)")
+    max_time_step_s: float | None = Field(
+        None, gt=0, le=0.01,
+        description="largest time step [s]; default 2.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh "
+        "their rolling steps are set by the pressure waves below that, 2.2e-3 and 1.6-1.7e-3 s; the coarse default "
+        "case steps at mu_i's 2e-3, 0.15 deg below its angle at 1e-3); docs/models/continuum.md",
+    )
+    solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
+        "implicit",
+        description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
+        "limit) or explicit (c dt/h < 0.5; the stable choice for a very stiff E_r such as the printed 5e7 Pa)",
+    )
+    acoustic_courant_implicit: float | None = Field(
+        None, gt=0, le=8,
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling, after the start-up; "
+        "default 6 with kinetic_theory (its rolling beds keep their angles within 0.07 deg of factor 4), 8 with mu_i "
+        "(at 001's mesh the same angles as at 4, within 0.02 deg, with the relaxed shear rate of its "
+        "shear-induced pressure); docs/models/continuum.md",
+    )
+    acoustic_courant_start_up: float | None = Field(
+        None, gt=0, le=8,
+        description="c dt/h during the first start_up_s of simulated time; default 4 with kinetic_theory (with its 2 "
+        "implicit_pressure_iterations: linearised, or at 6, 004's drum bursts from rest and slumps), the "
+        "acoustic_courant_implicit with mu_i; docs/models/continuum.md",
+    )
+    start_up_s: float = Field(
+        0.5, ge=0, le=1e4, description="simulated time [s] from t = 0 with acoustic_courant_start_up"
+    )
+    implicit_pressure_iterations: int | None = Field(
+        None, ge=1, le=5,
+        description="solves of the implicit solid pressure a step: 1 the linearised one, more Picard iterations on the "
+        "secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression); "
+        "default 2 with kinetic_theory, 1 with mu_i (the same angles with 2 at acoustic_courant_implicit 4); "
+        "docs/models/continuum.md",
+    )
+    stress_solve: Literal["segregated", "coupled"] = Field(
+        "segregated",
+        description="implicit solid stress: u and v on one SPD matrix (4/3 eta Laplacian) with the cross terms lagged "
+        "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
+        "Johnson-Jackson wall always uses the coupled one",
+    )
+    cut_cell_merge_alpha: float | None = Field(
+        None, ge=0, lt=0.5,
+        description="cut cells below this volume fraction share the solid fraction of their widest neighbour "
+        "(cell merging of the phi advection; 0: none); default 0.01 with kinetic_theory (whose soft pressure "
+        "lets its own unbalanced face fluxes pack a wall sliver), 0 with mu_i (eq 11 holds the slivers; merged, "
+        "its 20 rpm bed at l/R 1/20 no longer settles); docs/models/continuum.md",
+    )
+    shear_rate_reg_per_s: float = Field(
+        1e-3, ge=0, le=10,
+        description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) in the mu(I) and frictional "
+        "viscosities [1/s] (validation/continuum_regularisation: the angle stops changing as it falls)",
+    )
+    viscosity_max_pa_s: float | None = Field(
+        None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"
+    )
+    shear_pressure_relaxation_time_s: float | None = Field(
+        None, ge=0, le=1,
+        description="time [s] over which eq11_shear's shear-induced pressure follows the shear rate "
+        "(d gamma_p/dt = (gamma_dot - gamma_p)/tau; the same steady state); default sqrt(d/g)/4 (3.6 ms for 2 mm "
+        "beads); 0: the shear rate of the step, which oscillates step to step in the packed bed from "
+        "acoustic_courant_implicit 5 on (docs/models/continuum-solid-stress.md)",
+    )
+
+
+#: the keys of [model.continuum.numerics]
+NUMERICS_KEYS = tuple(ContinuumNumerics.model_fields)
 
 
 class ContinuumSettings(BaseModel):
-    """Settings of the ``continuum`` model (closures, mesh, time stepping, output)."""
+    """Settings of the ``continuum`` model: the closures and their physical parameters, the mesh, the
+    simulated time and output, the run control; the numerical settings are its table
+    ``[model.continuum.numerics]``."""
 
     model_config = ConfigDict(extra="forbid", validate_default=True)
 
     # --- closure choices -------------------------------------------------------------------
-    drag: Literal["gidaspow", "gidaspow_blended", "schiller_naumann", "none"] = Field(
+    drag: DragName = Field(
         "gidaspow", description="interphase drag: Gidaspow (004 eq 9), its blended form, Schiller-Naumann, none"
     )
-    solid_stress: Literal["mu_i", "kinetic_theory"] = Field(
+    solid_stress: SolidStressName = Field(
         "mu_i", description="solid stress: mu(I) (001 eqs 11-14) or kinetic theory (002 eqs 6-17, 004 eqs 8-18)"
     )
-    frictional: Literal["schaeffer", "johnson_jackson", "linear", "none"] | None = Field(
+    frictional: FrictionalName | None = Field(
         None,
         description="frictional stress added to the solid stress (002 eqs 29-32); "
         "default: schaeffer with kinetic_theory, none with mu_i",
     )
-    wall: Literal["no_slip", "johnson_jackson"] = Field(
+    wall: WallName = Field(
         "no_slip", description="solid wall condition: no-slip rotating wall, or Johnson-Jackson partial slip (002 eq 33)"
     )
     granular_temperature: Literal["transport", "algebraic"] = Field(
@@ -52,8 +182,8 @@ class ContinuumSettings(BaseModel):
     e_r_pa: float = Field(
         0.05, gt=0,
         description="E_r of 001 eq 11 [Pa]: 0.05 Pa (a bed at rest packs at 0.60-0.61, 001 measured 0.618); the "
-        "printed 0.05 GPa (5e7) keeps every bed at 0.5702 and needs solid_pressure_coupling = 'explicit' "
-        "(docs/models.md)",
+        "printed 0.05 GPa (5e7) keeps every bed at 0.5702 and needs numerics.solid_pressure_coupling = "
+        "'explicit' (docs/models/continuum-solid-stress.md)",
     )
     eq11_exponent_0: float = Field(3.0, gt=0, description="eta_0 of 001 eq 11 [-]")
     eq11_exponent_1: float = Field(5.0, gt=0, description="eta_1 of 001 eq 11 [-]")
@@ -62,19 +192,6 @@ class ContinuumSettings(BaseModel):
     )
     dilatancy_phi_c: float | None = Field(
         None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_max_eq11"
-    )
-    shear_rate_reg_per_s: float = Field(
-        1e-3, ge=0, le=10, description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) [1/s]"
-    )
-    shear_pressure_relaxation_time_s: float | None = Field(
-        None, ge=0, le=1,
-        description="time [s] over which eq11_shear's shear-induced pressure follows the shear rate "
-        "(d gamma_p/dt = (gamma_dot - gamma_p)/tau; the same steady state); default sqrt(d/g)/4 (3.6 ms for 2 mm "
-        "beads); 0: the shear rate of the step, which oscillates step to step in the packed bed from "
-        "acoustic_courant_implicit 5 on (docs/models.md)",
-    )
-    viscosity_max_pa_s: float | None = Field(
-        None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"
     )
 
     # --- kinetic theory ---------------------------------------------------------------------------
@@ -107,10 +224,10 @@ class ContinuumSettings(BaseModel):
     )
 
     # --- walls ----------------------------------------------------------------------------------
-    end_walls: Literal["coulomb", "none"] = Field(
+    end_walls: EndWallsName = Field(
         "coulomb",
         description="friction of the drum's flat end walls on the cross-section (Jop et al. 2005 side-wall "
-        "term, docs/models.md): coulomb, or none (an infinitely long drum)",
+        "term, docs/models/continuum-walls.md): coulomb, or none (an infinitely long drum)",
     )
     end_wall_friction: float | None = Field(
         None, ge=0, le=5, description="grain-end-wall friction coefficient [-]; default: the material's wall_friction"
@@ -125,63 +242,24 @@ class ContinuumSettings(BaseModel):
 
     # --- mesh, time, output ---------------------------------------------------------------------
     cell_size_over_radius: float = Field(
-        1.0 / 37.5, gt=0, le=0.5, description="mesh size l/R (001's converged mesh: 1/37.5)"
+        1.0 / 37.5, gt=0, le=COARSEST_CELL_SIZE_OVER_RADIUS,
+        description="mesh size l/R (001's converged mesh: 1/37.5); at most 1/8, the coarsest mesh that holds a "
+        "flowing layer (the thinnest of 001's Table I, 0.13 R deep by the mu(I) estimate, spans one cell)",
     )
-    cut_cell_merge_alpha: float | None = Field(
-        None, ge=0, lt=0.5,
-        description="cut cells below this volume fraction share the solid fraction of their widest neighbour "
-        "(cell merging of the phi advection; 0: none); default 0.01 with kinetic_theory (whose soft pressure "
-        "lets its own unbalanced face fluxes pack a wall sliver), 0 with mu_i (eq 11 holds the slivers; merged, "
-        "its 20 rpm bed at l/R 1/20 no longer settles); docs/models.md",
-    )
-    solid_pressure_coupling: Literal["implicit", "explicit"] = Field(
-        "implicit",
-        description="solid pressure in the phi update: linearised backward Euler (implicit; no acoustic time-step "
-        "limit) or explicit (c dt/h < 0.5; the stable choice for a very stiff E_r such as the printed 5e7 Pa)",
-    )
-    stress_solve: Literal["segregated", "coupled"] = Field(
-        "segregated",
-        description="implicit solid stress: u and v on one SPD matrix (4/3 eta Laplacian) with the cross terms lagged "
-        "(segregated; same steady state, about 10 ms less a step), or the coupled system (SuperLU); the "
-        "Johnson-Jackson wall always uses the coupled one",
-    )
-    acoustic_courant_implicit: float | None = Field(
-        None, gt=0, le=8,
-        description="largest c dt/h of the solid-pressure waves with the implicit coupling, after the start-up; "
-        "default 6 with kinetic_theory (its rolling beds keep their angles within 0.07 deg of factor 4), 8 with mu_i "
-        "(at 001's mesh the same angles as at 4, within 0.02 deg, with the relaxed shear rate of its "
-        "shear-induced pressure); docs/models.md",
-    )
-    acoustic_courant_start_up: float | None = Field(
-        None, gt=0, le=8,
-        description="c dt/h during the first start_up_s of simulated time; default 4 with kinetic_theory (with its 2 "
-        "implicit_pressure_iterations: linearised, or at 6, 004's drum bursts from rest and slumps), the "
-        "acoustic_courant_implicit with mu_i; docs/models.md",
-    )
-    start_up_s: float = Field(
-        0.5, ge=0, le=1e4, description="simulated time [s] from t = 0 with acoustic_courant_start_up"
-    )
-    implicit_pressure_iterations: int | None = Field(
-        None, ge=1, le=5,
-        description="solves of the implicit solid pressure a step: 1 the linearised one, more Picard iterations on the "
-        "secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression); "
-        "default 2 with kinetic_theory, 1 with mu_i (the same angles with 2 at acoustic_courant_implicit 4); "
-        "docs/models.md",
-    )
-    max_time_step_s: float | None = Field(
-        None, gt=0, le=0.01,
-        description="largest time step [s]; default 2.5e-3 with kinetic_theory, 2e-3 with mu_i (on 001's mesh "
-        "their rolling steps are set by the pressure waves below that, 2.2e-3 and 1.6-1.7e-3 s; the coarse default "
-        "case steps at mu_i's 2e-3, 0.15 deg below its angle at 1e-3); docs/models.md",
-    )
-    courant: float = Field(0.8, gt=0, le=1, description="maximum Courant number (001: 0.8)")
     duration_s: float = Field(20.0, gt=0, description="simulated time [s]")
     output_interval_s: float = Field(0.1, gt=0, description="interval between written fields [s]")
     initial_motion: Literal["rest", "rigid"] = Field(
         "rest", description="initial bed: at rest with the wall turning, or turning with the drum as a solid body"
     )
 
-    # --- run control (the runner, drumflow.models.continuum.model) ----------------------------------------
+    # --- numerics -------------------------------------------------------------------------------
+    numerics: ContinuumNumerics = Field(
+        default_factory=ContinuumNumerics,
+        description="numerical settings [model.continuum.numerics]: time step, Courant numbers, coupling, Picard "
+        "iterations, stress solve, cut-cell merging, regularisations",
+    )
+
+    # --- run control (the run loop) ---------------------------------------------------------------
     progress: bool = Field(True, description="show a progress bar on stderr")
     checkpoint_interval_s: float = Field(1.0, gt=0, le=1e5, description="checkpoints every [s] of simulated time")
     resume: bool = Field(False, description="continue from the last checkpoint in the result folder")
@@ -208,6 +286,38 @@ class ContinuumSettings(BaseModel):
     guard_mass_drift: float = Field(
         1e-6, gt=0, le=1, description="guard: stop when the solid mass drifts by more than this (relative)"
     )
+
+    @model_validator(mode="before")
+    @classmethod
+    def _numerics_in_their_table(cls, data):
+        """A numerical key written in [model.continuum] itself: one line naming its table."""
+        if isinstance(data, dict):
+            for key in data:
+                if key in NUMERICS_KEYS:
+                    raise ValueError(
+                        f"model.continuum.{key}: a numerical setting, set in [model.continuum.numerics] "
+                        f"(model.continuum.numerics.{key})"
+                    )
+        return data
+
+    @field_validator("cell_size_over_radius", mode="before")
+    @classmethod
+    def _holds_a_flowing_layer(cls, value):
+        """Refuse a mesh too coarse to hold a flowing layer, with the coarsest useful one."""
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and value > COARSEST_CELL_SIZE_OVER_RADIUS:
+            raise ValueError(
+                f"model.continuum.cell_size_over_radius = {value!r}: too coarse to hold a flowing layer (the "
+                "thinnest of 001's Table I drums, 0.13 R deep by the mu(I) estimate, would lie inside one cell); "
+                f"the coarsest useful mesh is l/R = 1/8 ({COARSEST_CELL_SIZE_OVER_RADIUS:g}), "
+                "001's converged one 1/37.5 (0.02667)"
+            )
+        return value
+
+    @property
+    def solid_pressure_coupling(self) -> str:
+        """Read-only alias of ``numerics.solid_pressure_coupling`` for the runner's guard hint while it
+        moves to the run loop; not a case key (remove once nothing reads it)."""
+        return self.numerics.solid_pressure_coupling
 
     @model_validator(mode="after")
     def _check(self) -> "ContinuumSettings":

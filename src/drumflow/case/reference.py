@@ -13,7 +13,7 @@ from pydantic import BaseModel
 from pydantic_core import PydanticUndefined
 
 from drumflow.case import schema
-from drumflow.case.continuum import ContinuumSettings
+from drumflow.case.continuum import ContinuumNumerics, ContinuumSettings
 from drumflow.case.dem import DemSettings, Lifters, SizeDistribution
 from drumflow.case.materials import FLUIDS, MATERIALS
 
@@ -26,6 +26,7 @@ _SECTIONS: list[tuple[str, type[BaseModel]]] = [
     ("model.analytic", schema.AnalyticSettings),
     ("model.analytic.sections", schema.LayerSectionInput),
     ("model.continuum", ContinuumSettings),
+    ("model.continuum.numerics", ContinuumNumerics),
     ("model.dem", DemSettings),
     ("model.dem.size_distribution", SizeDistribution),
     ("model.dem.lifters", Lifters),

@@ -7,8 +7,16 @@ import numpy as np
 import pytest
 from pydantic import ValidationError
 
+import dataclasses
+import subprocess
+import sys
+import typing
+
+from drumflow.case.closure_registry import CLOSURE_REGISTRY, closure_row, parameter_inputs
+from drumflow.case.continuum import CLOSURE_DEFAULTS, ContinuumNumerics
 from drumflow.models.continuum import ContinuumSettings, build_closures
-from drumflow.models.continuum.closures import CLOSURES, closure_class, closure_names, drag, mu_i
+from drumflow.models.continuum.closures import closure_class, closure_inputs, closure_names, drag, mu_i
+from drumflow.models.continuum.closures.registry import build_closure
 from drumflow.models.continuum.closures.base import (
     DragClosure,
     NoSlipWall,
@@ -25,7 +33,7 @@ def test_defaults_of_the_settings():
     s = ContinuumSettings()
     assert (s.drag, s.solid_stress, s.frictional, s.wall) == ("gidaspow", "mu_i", "none", "no_slip")
     assert s.pressure_model == "eq11_shear"
-    assert s.courant == 0.8
+    assert s.numerics.courant == 0.8 and s.numerics.max_time_step_s is None
     assert s.cell_size_over_radius == pytest.approx(1 / 37.5)
     assert (s.phi_min_eq11, s.phi_max_eq11, s.e_r_pa) == (0.57, 0.635, 0.05)
     assert (s.jj_fr_pa, s.jj_n, s.jj_p, s.phi_min_friction) == (0.05, 2.0, 5.0, 0.5)
@@ -39,8 +47,11 @@ def test_defaults_of_the_settings():
     [
         {"drga": "gidaspow"},  # unknown key
         {"drag": "ergun"},
-        {"courant": 1.5},
-        {"shear_rate_reg_per_s": -1.0},
+        {"numerics": {"courant": 1.5}},
+        {"numerics": {"shear_rate_reg_per_s": -1.0}},
+        {"courant": 0.5},  # a numerical key outside its table
+        {"cell_size_over_radius": 0.5},  # too coarse to hold a flowing layer
+        {"solid_stress": "none"},  # not a registered solid stress
         {"frictional": "linear"},  # needs linear_epsilon_s
         {"internal_friction_angle_deg": 0.5},
         {"phi_min_eq11": 0.64},
@@ -73,19 +84,18 @@ def test_build_closures_takes_material_values():
     assert kt.solid_stress.parts[1].sin_phi == pytest.approx(math.sin(math.atan(0.51)), rel=1e-12)
 
 
-@pytest.mark.parametrize("family", list(CLOSURES))
+@pytest.mark.parametrize("family", list(CLOSURE_REGISTRY))
 def test_every_registered_closure_builds_and_runs(family):
     for name in closure_names(family):
-        assert closure_class(family, name) is CLOSURES[family][name][0]
+        cls = closure_class(family, name)
+        assert getattr(cls, "name", name) == name  # the class declares the name it is registered under
         overrides = {
             "drag": {"drag": name},
-            "solid_stress": {"solid_stress": name} if name != "none" else None,
+            "solid_stress": {"solid_stress": name},
             "frictional": {"frictional": name, "linear_epsilon_s": 0.01},
             "wall": {"wall": name},
             "end_walls": {"end_walls": name},
         }[family]
-        if overrides is None:
-            continue
         if family == "frictional":
             overrides["solid_stress"] = "kinetic_theory"
         cs = build_closures(ContinuumSettings(**overrides), GLASS, AIR, drum_length_m=0.03)
@@ -108,6 +118,49 @@ def test_unknown_names_are_errors():
         closure_class("drag", "ergun")
     with pytest.raises(KeyError, match="available"):
         closure_names("turbulence")
+
+
+def test_the_schema_allows_exactly_the_registered_names():
+    """The names are spelled once, in the registry: the schema's Literal types come from it."""
+    for family in CLOSURE_REGISTRY:
+        annotation = ContinuumSettings.model_fields[family].annotation
+        literal = next(a for a in (annotation, *typing.get_args(annotation)) if typing.get_origin(a) is typing.Literal)
+        assert typing.get_args(literal) == closure_names(family)
+
+
+def test_every_row_names_fields_of_its_class_and_known_inputs():
+    """Each registry row maps fields of its class to inputs that :func:`closure_inputs` provides
+    (``solid_stress_phi_max`` is added by the builder once the solid stress is made)."""
+    inputs = set(closure_inputs(ContinuumSettings(), GLASS, AIR, drum_length_m=0.03)) | {"solid_stress_phi_max"}
+    for family, rows in CLOSURE_REGISTRY.items():
+        for name in rows:
+            cls = closure_class(family, name)
+            fields = {f.name for f in dataclasses.fields(cls)}
+            for parameter, source in parameter_inputs(closure_row(family, name)[1]).items():
+                assert parameter in fields, (family, name, parameter)
+                assert source in inputs, (family, name, source)
+    assert parameter_inputs("a=x b") == {"a": "x", "b": "b"}
+
+
+def test_a_new_closure_is_one_class_and_one_registry_line(monkeypatch):
+    """The docstring's recipe: a class and a row are all the builder needs."""
+    monkeypatch.setitem(CLOSURE_REGISTRY["drag"], "test_drag", ("drumflow.models.continuum.closures.drag:GidaspowDrag",
+                                                                "diameter_m=particle_diameter_m fluid_density_kg_m3 "
+                                                                "fluid_viscosity_pa_s"))
+    made = build_closure("drag", "test_drag", closure_inputs(ContinuumSettings(), GLASS, AIR))
+    assert isinstance(made, drag.GidaspowDrag) and made.diameter_m == GLASS.particle_diameter_m
+
+
+def test_the_settings_load_without_numba_or_the_closures():
+    code = ("import sys, drumflow.case.continuum, drumflow.case.closure_registry; "
+            "assert 'numba' not in sys.modules and 'drumflow.models' not in sys.modules, sorted(sys.modules)")
+    subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_closure_defaults_cover_the_solid_stresses_and_are_numerics():
+    for name, by_closure in CLOSURE_DEFAULTS.items():
+        assert name in ContinuumNumerics.model_fields and ContinuumNumerics.model_fields[name].default is None
+        assert set(by_closure) == set(closure_names("solid_stress")), name
 
 
 def test_defaults_do_nothing_and_sums_flatten():
@@ -147,5 +200,8 @@ def test_formulas_are_callable_from_numba_kernels():
 
 
 def test_every_setting_is_described():
-    for name, info in ContinuumSettings.model_fields.items():
-        assert info.description, name
+    for model in (ContinuumSettings, ContinuumNumerics):
+        for name, info in model.model_fields.items():
+            assert info.description, name
+    # the numerics live in their table only: no key is spelled in both
+    assert not set(ContinuumSettings.model_fields) & set(ContinuumNumerics.model_fields)

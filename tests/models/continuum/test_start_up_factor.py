@@ -37,5 +37,5 @@ def test_004s_bed_rolls_at_factor_6_after_the_start_up_and_slumps_without_it(tmp
     assert rolled["steady_state_reached"]
     assert rolled["angle_of_repose_deg"] == pytest.approx(42.85, abs=0.5)
     assert rolled["angle_of_repose_frame_std_deg"] < 0.5
-    burst = _run(tmp_path, "no_start_up", acoustic_courant_start_up=6.0)
+    burst = _run(tmp_path, "no_start_up", numerics={"acoustic_courant_start_up": 6.0})
     assert burst["angle_of_repose_frame_std_deg"] > 5.0 or burst["angle_of_repose_deg"] < 35.0

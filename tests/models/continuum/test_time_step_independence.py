@@ -28,9 +28,9 @@ pytestmark = pytest.mark.slow
 def _rolling(factor: float, relaxation: float | None):
     """(angle [deg], largest step-to-step velocity change of a packed cell [m/s], mean correlation
     of consecutive changes) of the 20 rpm bed at 2.5 s; ``relaxation`` None: the default tau."""
-    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "acoustic_courant_implicit": factor}
+    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "numerics": {"acoustic_courant_implicit": factor}}
     if relaxation is not None:
-        cont["shear_pressure_relaxation_time_s"] = relaxation
+        cont["numerics"]["shear_pressure_relaxation_time_s"] = relaxation
     case = build_case({"model": {"kind": "continuum", "continuum": cont}, "operation": {"speed_rpm": 20.0}})
     setup = build_solver(case, settings_of(case))
     solver = setup.solver

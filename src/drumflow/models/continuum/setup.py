@@ -1,6 +1,7 @@
 """Set-up of a ``continuum`` run: the grid, the closures and the solver of a case
-(:func:`build_solver`), and the numerical settings whose defaults depend on the closure
-(:func:`numerical_setting`)."""
+(:func:`build_solver`), with the numerical settings of ``[model.continuum.numerics]`` resolved
+(:func:`numerical_setting`: an absent one takes its solid-stress closure's default from the one
+table :data:`drumflow.case.continuum.CLOSURE_DEFAULTS`)."""
 
 from __future__ import annotations
 
@@ -8,8 +9,12 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
+from drumflow.case.continuum import CLOSURE_DEFAULTS, ContinuumSettings
 from drumflow.core.result import RunStopped
-from drumflow.case.continuum import ContinuumSettings
+from drumflow.models.continuum.closures.registry import build_closures
+from drumflow.models.continuum.grid import drum_grid
+from drumflow.models.continuum.solver import ContinuumSolver, SolverOptions
+from drumflow.models.continuum.walls import WallMotion
 
 
 class ContinuumRunError(RunStopped):
@@ -18,6 +23,9 @@ class ContinuumRunError(RunStopped):
 
 @dataclass
 class Setup:
+    """A run's solver, grid and closures, its settings, the drum's omega [rad/s], g [m/s^2] and the
+    guard's speed bound [m/s]."""
+
     solver: Any
     grid: Any
     closures: Any
@@ -27,45 +35,47 @@ class Setup:
     speed_limit: float
 
 
-#: numerical settings whose default depends on the closure: name -> (kinetic theory, mu(I)), each
-#: measured on the default drum and 004's (docs/models.md, "Coupling and time step" and the grid's
-#: "Cell merging of the slivers")
-CLOSURE_DEFAULTS = {
-    "max_time_step_s": (2.5e-3, 2e-3),        # dt_max [s]
-    "acoustic_courant_implicit": (6.0, 8.0),  # c dt/h of the implicit solid pressure
-    "acoustic_courant_start_up": (4.0, 8.0),  # the same during the first start_up_s
-    "cut_cell_merge_alpha": (0.01, 0.0),      # cut cells below this share their neighbour's phi
-    "implicit_pressure_iterations": (2, 1),   # Picard solves of the implicit solid pressure
-}
-
-
-def numerical_setting(s, name: str):
-    """The settings' value of ``name``, else its closure default (:data:`CLOSURE_DEFAULTS`)."""
-    value = getattr(s, name)
+def numerical_setting(s: ContinuumSettings, name: str):
+    """``s.numerics.<name>`` when set, else the default of the case's solid-stress closure (the
+    table :data:`drumflow.case.continuum.CLOSURE_DEFAULTS`; a solid stress without a column there
+    takes mu_i's)."""
+    value = getattr(s.numerics, name)
     if value is not None:
         return value
-    kinetic_theory, mu_i = CLOSURE_DEFAULTS[name]
-    return kinetic_theory if s.solid_stress == "kinetic_theory" else mu_i
+    by_closure = CLOSURE_DEFAULTS[name]
+    return by_closure.get(s.solid_stress, by_closure["mu_i"])
 
 
-def shear_pressure_relaxation_time(s, case) -> float:
+def shear_pressure_relaxation_time(s: ContinuumSettings, case) -> float:
     """The relaxation time [s] of the shear rate that mu(I)'s shear-induced pressure reads: the
     setting, else ``sqrt(d/g)/4`` with ``pressure_model = "eq11_shear"``; 0 (none) for a pressure
     that does not read the shear rate."""
     if s.solid_stress != "mu_i" or s.pressure_model != "eq11_shear":
         return 0.0
-    if s.shear_pressure_relaxation_time_s is not None:
-        return float(s.shear_pressure_relaxation_time_s)
+    if s.numerics.shear_pressure_relaxation_time_s is not None:
+        return float(s.numerics.shear_pressure_relaxation_time_s)
     return 0.25 * math.sqrt(case.material.particle_diameter_m / case.operation.gravity_m_s2)
 
 
-def build_solver(case, s: ContinuumSettings) -> Setup:
-    """Grid, closures and the solver of a case (state all zero)."""
-    from drumflow.models.continuum.closures.registry import build_closures
-    from drumflow.models.continuum.grid import drum_grid
-    from drumflow.models.continuum.solver import ContinuumSolver, SolverOptions
-    from drumflow.models.continuum.walls import WallMotion
+def solver_options(s: ContinuumSettings, case) -> SolverOptions:
+    """The solver's options from ``[model.continuum.numerics]``, each absent one resolved."""
+    n = s.numerics
+    return SolverOptions(
+        courant=n.courant,
+        implicit_solid_pressure=n.solid_pressure_coupling == "implicit",
+        segregated_stress=n.stress_solve == "segregated",
+        acoustic_courant_implicit=numerical_setting(s, "acoustic_courant_implicit"),
+        acoustic_courant_start_up=numerical_setting(s, "acoustic_courant_start_up"),
+        start_up_time=n.start_up_s,
+        pressure_rate_relaxation_time=shear_pressure_relaxation_time(s, case),
+        implicit_pressure_iterations=numerical_setting(s, "implicit_pressure_iterations"),
+        dt_max=numerical_setting(s, "max_time_step_s"),
+    )
 
+
+def build_solver(case, s: ContinuumSettings) -> Setup:
+    """Grid, closures and the solver of a case (state all zero). The settings were validated with
+    the case (a mesh too coarse to hold a flowing layer is refused there, before any work)."""
     R = case.drum.radius_m
     omega = case.operation.omega_rad_s
     g = case.operation.gravity_m_s2
@@ -75,19 +85,7 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     try:
         solver = ContinuumSolver(grid, closures, case.material.particle_density_kg_m3, case.fluid.density_kg_m3,
                                  case.fluid.viscosity_pa_s, gravity=(0.0, -g), walls=WallMotion(omega=omega),
-                                 options=SolverOptions(courant=s.courant,
-                                                         implicit_solid_pressure=s.solid_pressure_coupling == "implicit",
-                                                         segregated_stress=s.stress_solve == "segregated",
-                                                         acoustic_courant_implicit=numerical_setting(
-                                                             s, "acoustic_courant_implicit"),
-                                                         acoustic_courant_start_up=numerical_setting(
-                                                             s, "acoustic_courant_start_up"),
-                                                         start_up_time=s.start_up_s,
-                                                         pressure_rate_relaxation_time=shear_pressure_relaxation_time(
-                                                             s, case),
-                                                         implicit_pressure_iterations=numerical_setting(
-                                                             s, "implicit_pressure_iterations"),
-                                                         dt_max=numerical_setting(s, "max_time_step_s")))
+                                 options=solver_options(s, case))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))

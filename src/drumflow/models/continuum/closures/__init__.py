@@ -7,8 +7,10 @@
 * :mod:`.walls` -- no-slip and Johnson-Jackson partial slip (002 eq 33) with the Robin condition
 * :mod:`.kinematics` -- strain-rate invariants; :mod:`.angles` -- degrees -> radians, once
 * :mod:`.base` -- the interface (defaults do nothing; solid stresses add up)
-* :mod:`.registry` -- names -> implementations, :func:`.registry.build_closures`
-* :mod:`.settings` -- :class:`.settings.ContinuumSettings`, the ``[model.continuum]`` schema
+* :mod:`.registry` -- :func:`.registry.build_closures`: the closures of a run, made from the registry
+  (:data:`drumflow.case.closure_registry.CLOSURE_REGISTRY`: family -> name -> class and inputs;
+  adding a closure is one file and one line there)
+* :class:`drumflow.case.continuum.ContinuumSettings` -- the ``[model.continuum]`` schema
 
 Every formula is a float64 Numba ufunc: NumPy-vectorised, and callable with scalars from
 ``@numba.njit`` cell loops (:mod:`._numba`).
@@ -21,7 +23,8 @@ import importlib
 _LAZY = {
     **{n: ".base" for n in ("DragClosure", "NoSlipWall", "NoSolidStress", "SolidState", "SolidStress",
                             "SolidStressClosure", "SolidStressSum", "WallClosure")},
-    **{n: ".registry" for n in ("CLOSURES", "ClosureSet", "build_closures", "closure_class", "closure_names")},
+    **{n: ".registry" for n in ("CLOSURE_REGISTRY", "ClosureSet", "build_closure", "build_closures", "closure_class",
+                                "closure_families", "closure_inputs", "closure_names")},
     "ContinuumSettings": "drumflow.case.continuum",
 }
 
