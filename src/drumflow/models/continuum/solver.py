@@ -1,4 +1,4 @@
-"""The two-phase (Euler-Euler) solver core: 001 eqs 1-7 on a :class:`.grid.Grid`.
+"""The two-phase (Euler-Euler) solver core: Chen et al. (2024) eqs 1-7 on a :class:`.grid.Grid`.
 
 Equations (per unit volume; ``phi = phi_s``, ``phi_f = 1 - phi``; one shared fluid pressure ``p``;
 ``p_s`` the solid pressure per unit mixture area of docs/models.md)::
@@ -16,20 +16,19 @@ Time step (fractional step on the mixture volume flux, pressure increment form):
    stiffness limit) and the diffusive limit of a rate-dependent pressure (``zeta = dp_s/dgamma``);
 3. *face forces* ``f_s = -phi grad_n p - grad_n p_s + phi rho_s g.n`` and
    ``f_f = -phi_f grad_n p + phi_f rho_f g.n`` on every face (balanced force: a hydrostatic state
-   has ``f = 0`` on every face, hence no spurious motion), reconstructed to cells;
+   has ``f = 0`` on every face, hence no spurious motion), reconstructed to cells
+   (:func:`.momentum.face_forces`);
 4. predictor with implicit drag and implicit full-tensor solid stress: the fluid momentum is
    eliminated cell by cell (``u_f = (b_f + K u_s)/A_f``), which leaves one sparse system for the
-   solid deviation velocity ``u_s - u_rigid`` (direct, :mod:`.linsolve`); the upwind momentum
-   advection and the fluid viscosity are point-implicit (their diagonal implicit);
-5. face velocities by momentum interpolation (Rhie-Chow with the drag-coupled 2x2 face inverse
-   ``M_f^-1``, phase-fraction weighted, plus ``face_memory`` times the previous face/cell
-   mismatch), then a Poisson equation for the pressure increment ``dp`` that makes the mixture
-   face flux divergence free: ``sum_f a beta_f (dp_i - dp_nb) = -V div(U_mix*)``,
-   ``beta = [phi, phi_f] M_f^-1 [phi, phi_f]^T > 0`` at any packing (the coupling that stays
-   stable at close packing: beta tends to the mixture ``dt/rho_mix`` when drag dominates; QDLDL,
-   :mod:`.linsolve`);
+   solid deviation velocity ``u_s - u_rigid`` (:func:`.momentum.predictor`, :mod:`.stress_solve`);
+   the upwind momentum advection and the fluid viscosity are point-implicit (their diagonal implicit);
+5. face velocities by momentum interpolation (Rhie-Chow with the drag-coupled 2x2 face inverse,
+   phase-fraction weighted, plus ``face_memory`` times the previous face/cell mismatch), then a
+   Poisson equation for the pressure increment ``dp`` that makes the mixture face flux divergence
+   free (:mod:`.projection`);
 6. the solid fraction is advected with the corrected solid face velocities (SSP-RK2, van Leer,
-   bounded in ``[0, phi_max]``, conservative on merged cut cells, :mod:`.operators`).
+   bounded in ``[0, phi_max]``, conservative on merged cut cells, :func:`.operators.advect`), then
+   takes the implicit (linearised backward-Euler) solid pressure (:mod:`.solid_pressure`).
 
 Empty cells: the solid inertia and drag use ``max(phi, phi_res)`` (``phi_res = 1e-6``) plus a
 residual drag ``K_res = rho_s phi_res / tau_res`` (``tau_res = 1e-2 s``), while the forces
@@ -47,7 +46,7 @@ local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``)
 compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
 limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
 stably, but its angle came out 2.7 deg lower; halving the limited step changes it by 0.01 deg:
-docs/models.md). ``"transport"``: after step 6, one step of 002 eq 14 / 004 eq 12::
+docs/models.md). ``"transport"``: after step 6, one step of Rong et al. (2022) eq 14 / 004 eq 12::
 
     3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
         = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
@@ -61,14 +60,10 @@ neighbour (:func:`.grid.small_cell_groups`, :func:`.operators.group_mean`): the 
 of a sliver is its net flux over a tiny volume, and fed to the explicit compression heating it
 raised Theta to 1e2-1e3 m^2/s^2 in single corner cells once the step grew (docs/models.md).
 
-Johnson-Jackson wall (002 eq 33, ``closures.wall.velocity_condition == "stress"``): the stress
-operator is free-slip at the wall (one-sided tangential derivatives) and the wall stress
-``tau_w = -C u_slip`` acts on the tangential solid velocity of the wall cut cells,
-``C = -tau_w(u^n)/u^n`` (collisional part ``~ sqrt(Theta)``, Coulomb part
-``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, point-implicit like the end-wall friction), the block
-``A_w C (I - n n^T)`` in the implicit system; the normal velocity is left to the closed cut faces.
-The implicit solid unknown is then ``u_s`` itself rather than its deviation from the rigid wall
-motion (a bed at rest is exactly stress-free); the fluid keeps its no-slip wall.
+Johnson-Jackson wall (Rong et al. 2022, eq 33; ``closures.wall.velocity_condition == "stress"``):
+a wall stress on a free-slip stress operator, point-implicit (:mod:`.stress_solve`); the implicit
+solid unknown is then ``u_s`` itself rather than its deviation from the rigid wall motion; the fluid
+keeps its no-slip wall.
 """
 
 from __future__ import annotations
@@ -77,15 +72,21 @@ import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
+
 from drumflow.models.continuum import operators as op
 from drumflow.models.continuum.closures.base import SolidState
-from drumflow.models.continuum.closures.kinetic_theory import mean_free_path, radial_distribution
-from drumflow.models.continuum.granular_temperature import advance_granular_temperature
 from drumflow.models.continuum.closures.end_walls import NoEndWalls
 from drumflow.models.continuum.closures.kinematics import shear_rate as shear_rate_ufunc
+from drumflow.models.continuum.closures.kinetic_theory import mean_free_path
 from drumflow.models.continuum.fields import Fields
+from drumflow.models.continuum.granular_temperature import advance_granular_temperature
 from drumflow.models.continuum.grid import Grid, small_cell_groups
-from drumflow.models.continuum.linsolve import NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver, coo_matvec, nested_dissection_order
+from drumflow.models.continuum.linsolve import (NonsymmetricSolver, SymmetricPatternSolver, TiledSubsetSolver,
+                                                nested_dissection_order)
+from drumflow.models.continuum.momentum import face_forces, predictor
+from drumflow.models.continuum.projection import project
+from drumflow.models.continuum.solid_pressure import implicit_pressure_correction
+from drumflow.models.continuum.stress_solve import segregated_stress_solve
 from drumflow.models.continuum.walls import WallMotion
 
 
@@ -178,14 +179,13 @@ class ContinuumSolver:
         self.wvx, self.wvy = walls.velocity(grid.wall_x, grid.wall_y)
         self.state = Fields.zeros(grid.shape)
         # the walls hold the solids with no-slip, or (Johnson-Jackson) by a wall stress on a free-slip
-        # stress operator (_wall_friction_triplets); the fluid keeps its no-slip wall either way
+        # stress operator (.stress_solve.wall_friction_triplets); the fluid keeps its no-slip wall either way
         self._solid_noslip = np.zeros_like(grid.wall_noslip) if self._jj_wall else grid.wall_noslip
         # reference of the implicit solid velocity unknown: the rigid wall motion with no-slip walls
         # (the deviation vanishes on them); zero with a slip wall, whose bed at rest is then exactly
         # stress-free (the stress operator on cut cells is not exact for a rigid rotation)
         z = np.zeros(grid.shape)
         self._srefx, self._srefy = (z, z.copy()) if self._jj_wall else (self.urx, self.ury)
-        self._wall_rhs = None
         # cut cells below slave_alpha: velocity reconstructed from their faces after each step, and
         # (almost) no weight in the momentum interpolation of face velocities
         self._slaved = grid.active & (grid.alpha < self.opt.slave_alpha)
@@ -443,74 +443,9 @@ class ContinuumSolver:
         ut = -(s.us - self.urx) * g.wall_ny + (s.vs - self.ury) * g.wall_nx
         return np.where(g.wall_area > 0, ut, 0.0)
 
-    def _wall_friction_triplets(self, r, c, v):
-        """Johnson-Jackson wall (002 eq 33) in the implicit solid stress system: the wall stress
-        ``tau_w = -C u_slip`` on the tangential deviation velocity of every wall cut cell holding
-        solids, ``C = -tau_w(u^n)/u^n`` from the closure's ``johnson_jackson_shear_stress`` (the
-        collisional part ``pi/6 sqrt(3) phi_spec (phi/phi_max) rho_s g0 sqrt(Theta)`` and the
-        regularised Coulomb part ``N_f tan(delta)/sqrt(u^2 + u_reg^2)``, ``N_f`` the cell's solid
-        pressure; point-implicit, as the end-wall friction). The force ``-A_w C (I - n n^T) u'`` adds
-        ``A_w C (I - n n^T)`` to the 2x2 block of the cell; the normal velocity is left alone (the
-        cut-cell apertures close the wall). The unknown is ``u - u_ref`` (``u_ref = 0``): the slip
-        ``u - u_rigid`` puts ``A_w C (I - n n^T)(u_rigid - u_ref)`` on the right-hand side
-        (``self._wall_rhs``)."""
-        s, g, o = self.state, self.grid, self.opt
-        m = g.active & (g.wall_area > 0) & (s.phi > o.phi_cfl)
-        self._wall_rhs = None
-        if not m.any():
-            return r, c, v
-        ut = np.abs(self.wall_slip()[m])
-        ut = np.maximum(ut, 1e-30)  # tau_w is odd in the slip: C = -tau_w(|u|)/|u|, finite at u = 0
-        phi = s.phi[m]
-        g0 = radial_distribution(phi, self.wall.phi_max, 1e-6)
-        theta = s.theta[m] if self._kt is not None else np.zeros_like(phi)
-        tau = np.asarray(self.wall.shear_stress(ut, phi, theta, g0, s.p_s[m]), dtype=float)
-        coef = g.wall_area[m] * np.maximum(-tau / ut, 0.0)
-        nx_, ny_ = g.wall_nx[m], g.wall_ny[m]
-        me = self.index[m]
-        N = self.n
-        rows = np.concatenate([me, me + N, me, me + N])
-        cols = np.concatenate([me, me + N, me + N, me])
-        vals = np.concatenate([coef * ny_ * ny_, coef * nx_ * nx_, -coef * nx_ * ny_, -coef * nx_ * ny_])
-        dx, dy = (self.urx - self._srefx)[m], (self.ury - self._srefy)[m]
-        self._wall_rhs = np.zeros(2 * N)
-        np.add.at(self._wall_rhs, me, coef * (ny_ * ny_ * dx - nx_ * ny_ * dy))
-        np.add.at(self._wall_rhs, me + N, coef * (nx_ * nx_ * dy - nx_ * ny_ * dx))
-        return np.concatenate([r, rows]), np.concatenate([c, cols]), np.concatenate([v, vals])
-
     def _segregated_stress_solve(self, r, c, v, diag, rhs, etax, etay, eta_t) -> np.ndarray:
-        """The implicit solid stress with ``u'`` and ``v'`` apart, on one SPD matrix: the
-        predictor ``(D + S) x = b`` (``S`` the full stress operator of :func:`.operators.stress_matrix`
-        and the wall terms, triplets ``r, c, v``; ``D`` the diagonal ``diag``) is solved as
-        ``(D + S_iso) x^{n+1} = b + (S_iso - S) x^n``, ``x^n`` the deviation velocity of the old
-        state and ``S_iso`` the component-wise operator ``-div(4/3 eta grad q)`` (compact face
-        differences, harmonic face viscosities ``etax, etay``) plus the no-slip wall term
-        ``eta A_w/delta`` (the same for both components). The lagged part holds the
-        cross-derivative terms and the difference of the tangential coefficient (1) from 4/3 --
-        OpenFOAM's split of the viscous term (the component-wise Laplacian implicit,
-        ``div(eta dev2(grad(u)^T))`` explicit), with the implicit coefficient raised from eta to
-        4/3 eta. A steady state is the coupled system's exactly. Stability:
-        for any eta >= 0, ``2 eta D':D' <= 2 eta |grad u|^2 = 3/2 (4/3 eta |grad u|^2)``, so the
-        eigenvalues of ``(D + S_iso)^{-1} (D + S)`` lie in (0, 3/2] and the lag's amplification
-        in [-1/2, 1) (for constant eta its largest modulus is 1/4 at dt -> infinity). Only with
-        no-slip walls: a slip wall (Johnson-Jackson) leaves a rigid rotation of the deviation
-        velocity stress-free under ``S`` but not under ``S_iso``, and the lag then relaxes it by
-        ``D/(D + S_iso)`` a step (0.9995 measured), so that wall keeps the coupled solve."""
-        g, s = self.grid, self.state
-        act = g.active
-        n = self.n
-        x_old = np.concatenate([(s.us - self._srefx)[act], (s.vs - self._srefy)[act]])
-        fr, fc, fv = op.poisson_matrix(self.index, g.ax, g.ay, (4.0 / 3.0) * etax, (4.0 / 3.0) * etay)
-        wall = eta_t[act] * self._solid_wall_area / self._solid_wall_dist
-
-        def iso(q):
-            return coo_matvec(fr, fc, fv, q, n) + wall * q
-
-        lagged = np.concatenate([iso(x_old[:n]), iso(x_old[n:])]) - coo_matvec(r, c, v, x_old, 2 * n)
-        b = rhs + lagged
-        M = self._stress_iso_solver.values(fv, diag + wall)
-        X = self._stress_iso_solver.solve(M, np.stack([b[:n], b[n:]], axis=1))
-        return np.concatenate([X[:, 0], X[:, 1]])
+        """The segregated implicit solid stress (:func:`.stress_solve.segregated_stress_solve`)."""
+        return segregated_stress_solve(self, r, c, v, diag, rhs, etax, etay, eta_t)
 
     def _advance_temperature(self, dt, phi_old, k_fs) -> None:
         """Theta^{n+1} by :func:`.granular_temperature.advance_granular_temperature` (transport),
@@ -602,191 +537,32 @@ class ContinuumSolver:
     def step(self, dt: float | None = None, *, refreshed: bool = False) -> float:
         """Advance one time step (adaptive unless ``dt`` is given); returns the step used.
         ``refreshed=True``: the caller has just called :meth:`refresh` on this state (the runner,
-        which needs it for :meth:`time_step`), so the closures are not evaluated a second time."""
+        which needs it for :meth:`time_step`), so the closures are not evaluated a second time.
+        The pieces: :func:`.momentum.face_forces` and :func:`.momentum.predictor` (steps 3-4),
+        :func:`.projection.project` (step 5), the solid fraction (step 6: :func:`.operators.advect`
+        and :meth:`_implicit_pressure_correction`), the granular temperature."""
         s, g, o = self.state, self.grid, self.opt
         act = g.active
-        h = g.h
-        V = np.where(act, g.volume, 1.0)
-        rho_s, rho_f = self.rho_s, self.rho_f
         if not refreshed:
             self.refresh()  # closures at the old state
         if dt is None:
             dt = self.time_step()
         phi = s.phi
-        phie = np.maximum(phi, o.phi_res)
-        phif = 1.0 - phi
-        k_res = rho_s * o.phi_res / o.tau_res
+        k_res = self.rho_s * o.phi_res / o.tau_res
         K = np.where(act, self._drag_coefficient() + k_res, 0.0)
         # end-wall friction: a point-implicit drag of the solids towards the rigid (wall) motion
         Kw = np.where(act & (phi > o.phi_cfl),
                       self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.urx, s.vs - self.ury)), 0.0)
-
-        # --- face forces (balanced; the true phi: no force on the solids of an empty cell) --------
-        phx, phy = op.face_average(phi, g.ax, g.ay)
-        phex, phey = op.face_average(phie, g.ax, g.ay)
-        pfx, pfy = op.face_average(phif, g.ax, g.ay)
-        kx, ky = op.face_average(K, g.ax, g.ay)
-        kwx, kwy = op.face_average(Kw, g.ax, g.ay)
-        gpx, gpy = op.face_gradients(s.p, g.ax, g.ay, h)
-        gsx, gsy = op.face_gradients(s.p_s, g.ax, g.ay, h)
-        fsx = -phx * gpx - gsx + phx * rho_s * self.g[0]
-        fsy = -phy * gpy - gsy + phy * rho_s * self.g[1]
-        ffx = -pfx * gpx + pfx * rho_f * self.g[0]
-        ffy = -pfy * gpy + pfy * rho_f * self.g[1]
-        openx, openy = g.ax > 0, g.ay > 0
-        for arr, mask in ((fsx, openx), (fsy, openy), (ffx, openx), (ffy, openy)):
-            arr[~mask] = 0.0
-        Fsx, Fsy = op.face_to_cell_mass_weighted(fsx, fsy, g.ax, g.ay, g.alpha, phie)
-        Ffx, Ffy = op.face_to_cell(ffx, ffy, g.ax, g.ay, g.alpha)
-
-        # --- explicit terms --------------------------------------------------------------------
-        phs_upx, phs_upy = op.muscl_face_values(phi, s.usx, s.usy, g.ax, g.ay, False)
-        pf_upx, pf_upy = op.muscl_face_values(phif, s.ufx, s.ufy, g.ax, g.ay, False)
-        Qsx, Qsy = g.ax * h * s.usx * phs_upx, g.ay * h * s.usy * phs_upy
-        Qfx, Qfy = g.ax * h * s.ufx * pf_upx, g.ay * h * s.ufy * pf_upy
-        adv_su = op.upwind_momentum_advection(s.us, Qsx, Qsy, g.alpha, h)
-        adv_sv = op.upwind_momentum_advection(s.vs, Qsx, Qsy, g.alpha, h)
-        adv_fu = op.upwind_momentum_advection(s.uf, Qfx, Qfy, g.alpha, h)
-        adv_fv = op.upwind_momentum_advection(s.vf, Qfx, Qfy, g.alpha, h)
-        visc_fu = op.laplacian_explicit(s.uf - self.urx, self.mu_f, g.ax, g.ay, g.alpha, h,
-                                        g.wall_area, g.wall_dist, g.wall_noslip)
-        visc_fv = op.laplacian_explicit(s.vf - self.ury, self.mu_f, g.ax, g.ay, g.alpha, h,
-                                        g.wall_area, g.wall_dist, g.wall_noslip)
-
-        # fluid viscosity point-implicit: the diagonal D q_i implicit, the neighbours explicit
-        # (unconditionally stable, also in the smallest cut cells)
-        Dv = self._fluid_visc_diag
-        visc_fu = visc_fu + Dv * (s.uf - self.urx)
-        visc_fv = visc_fv + Dv * (s.vf - self.ury)
-
-        # --- predictor: implicit drag (eliminated) + implicit solid stress -----------------------
-        # point-implicit upwind advection (diagonal w = inflow rate implicit)
-        w_s = rho_s * op.inflow_rate(Qsx, Qsy, g.alpha, h)
-        w_f = rho_f * op.inflow_rate(Qfx, Qfy, g.alpha, h)
-        A_s = phie * rho_s / dt + K + w_s + Kw
-        A_f = phif * rho_f / dt + K + Dv + w_f
-        bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + Fsx + Kw * self.urx
-        bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + Fsy + Kw * self.ury
-        bfu = phif * rho_f * s.uf / dt - rho_f * adv_fu + w_f * s.uf + Ffx + visc_fu + Dv * self.urx
-        bfv = phif * rho_f * s.vf / dt - rho_f * adv_fv + w_f * s.vf + Ffy + visc_fv + Dv * self.ury
-        A_eff = A_s - K * K / A_f
-        rsu = bsu + K * bfu / A_f
-        rsv = bsv + K * bfv / A_f
-        n = self.n
-        # cells below phi_cfl carry no meaningful stress: beyond them a tangential derivative is
-        # one-sided (a free surface), so phantom velocities never enter the bed's stress
-        eta_t = np.where(phi > o.phi_cfl, s.eta, 0.0)
-        etax, etay = op.face_harmonic(eta_t, g.ax, g.ay)
-        r, c, v = op.stress_matrix(self.index, n, g.ax, g.ay, h, etax, etay, g.wall_area, g.wall_dist,
-                                   self._solid_noslip, eta_t, self._jj_wall)
-        if self._jj_wall:  # partial slip: the Johnson-Jackson wall stress, point-implicit
-            r, c, v = self._wall_friction_triplets(r, c, v)
-        diag = (V * A_eff)[act]
-        rhs = np.concatenate([(V * (rsu - A_eff * self._srefx))[act], (V * (rsv - A_eff * self._srefy))[act]])
-        if self._wall_rhs is not None:
-            rhs = rhs + self._wall_rhs
-        if o.segregated_stress and not self._jj_wall:
-            sol = self._segregated_stress_solve(r, c, v, diag, rhs, etax, etay, eta_t)
-        else:
-            two_n = np.arange(2 * n)
-            sol = self._stress_solver.solve_coo(np.concatenate([r, two_n]), np.concatenate([c, two_n]),
-                                                np.concatenate([v, diag, diag]), rhs)
-        us_star = np.zeros(g.shape); vs_star = np.zeros(g.shape)
-        us_star[act] = sol[:n] + self._srefx[act]
-        vs_star[act] = sol[n:] + self._srefy[act]
-        uf_star = np.where(act, (bfu + K * us_star) / A_f, 0.0)
-        vf_star = np.where(act, (bfv + K * vs_star) / A_f, 0.0)
-
-        # --- face velocities (momentum interpolation with the 2x2 drag-coupled inverse) ---------
-        def face_inverse(phs, phf, kk, kw):
-            a_s = phs * rho_s / dt + kk + kw
-            a_f = phf * rho_f / dt + kk
-            det = a_s * a_f - kk * kk
-            det = np.where(det > 0, det, 1.0)
-            return a_s, a_f, det
-
-        out = {}
-        cpress = {}
-        # the normal velocity component on every face, weighted by each phase's fraction; the
-        # normal component of the cells' face-force reconstruction
-        w_s, w_f = phie * self._interp_weight, phif * self._interp_weight
-        Us0_f = op.face_weighted_average_normal(us_star, vs_star, w_s, g.ax, g.ay)
-        Uf0_f = op.face_weighted_average_normal(uf_star, vf_star, w_f, g.ax, g.ay)
-        Fs_av = op.face_average_normal(Fsx, Fsy, g.ax, g.ay)
-        Ff_av = op.face_average_normal(Ffx, Ffy, g.ax, g.ay)
-        if o.face_memory > 0.0:
-            # carry the previous face-cell mismatch: U* += m (U^n - wavg(u^n)); m = 0 is the
-            # plain momentum interpolation, m -> 1 lets the face velocities keep their own history
-            mem_s = op.face_weighted_average_normal(s.us, s.vs, w_s, g.ax, g.ay)
-            mem_f = op.face_weighted_average_normal(s.uf, s.vf, w_f, g.ax, g.ay)
-            old_s, old_f = (s.usx, s.usy), (s.ufx, s.ufy)
-        for d, (ph_s, ph_f, kk, kw, fs, ff, aper) in enumerate((
-            (phex, pfx, kx, kwx, fsx, ffx, g.ax), (phey, pfy, ky, kwy, fsy, ffy, g.ay)
-        )):
-            a_s, a_f, det = face_inverse(ph_s, ph_f, kk, kw)
-            dfs = fs - Fs_av[d]
-            dff = ff - Ff_av[d]
-            Us = Us0_f[d] + (a_f * dfs + kk * dff) / det
-            Uf = Uf0_f[d] + (kk * dfs + a_s * dff) / det
-            if o.face_memory > 0.0:
-                Us = Us + o.face_memory * (old_s[d] - mem_s[d])
-                Uf = Uf + o.face_memory * (old_f[d] - mem_f[d])
-            ph_t = phx if d == 0 else phy  # the true phi multiplies grad p (and weights the flux)
-            cs = (a_f * ph_t + kk * ph_f) / det
-            cf = (kk * ph_t + a_s * ph_f) / det
-            beta = ph_t * cs + ph_f * cf
-            open_ = aper > 0
-            cpress[d] = np.where(open_, a_f / det, 0.0)  # solid face velocity per unit face force
-            out[d] = (np.where(open_, Us, 0.0), np.where(open_, Uf, 0.0), np.where(open_, cs, 0.0),
-                      np.where(open_, cf, 0.0), np.where(open_, beta, 0.0))
-        Usx, Ufx, csx, cfx, bx = out[0]
-        Usy, Ufy, csy, cfy, by = out[1]
-        # the mixture flux uses the same face fractions as beta
-        Umx = phx * Usx + pfx * Ufx
-        Umy = phy * Usy + pfy * Ufy
-        div = op.divergence(Umx, Umy, g.ax, g.ay, g.alpha, h)
-        _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, bx, by)
-        P = self._face_solver.values(v)
-        # pure Neumann problem: pin the cell of the largest diagonal (adds its diagonal again)
-        dslot = self._face_solver.diagonal_slots()
-        pin = int(np.argmax(P[dslot]))
-        P[dslot[pin]] *= 2.0
-        dp_vec = self._face_solver.solve(P, -(V * div)[act])
-        dp = np.zeros(g.shape)
-        dp[act] = dp_vec
-        gdx, gdy = op.face_gradients(dp, g.ax, g.ay, h)
-        Usx = Usx - csx * gdx; Usy = Usy - csy * gdy
-        Ufx = Ufx - cfx * gdx; Ufy = Ufy - cfy * gdy
-        cux, cuy = op.face_to_cell(csx * gdx, csy * gdy, g.ax, g.ay, g.alpha)
-        fux, fuy = op.face_to_cell(cfx * gdx, cfy * gdy, g.ax, g.ay, g.alpha)
-        s.us = np.where(act, us_star - cux, 0.0); s.vs = np.where(act, vs_star - cuy, 0.0)
-        s.uf = np.where(act, uf_star - fux, 0.0); s.vf = np.where(act, vf_star - fuy, 0.0)
-        # small cut cells are slaved to their faces (their own momentum balance is unreliable)
-        sl = self._slaved
-        if sl.any():
-            for cu, cv, FX, FY in ((s.us, s.vs, Usx, Usy), (s.uf, s.vf, Ufx, Ufy)):
-                rx, ry = op.face_to_cell(FX, FY, g.ax, g.ay, g.alpha)
-                cu[sl] = rx[sl]
-                cv[sl] = ry[sl]
-        s.p = np.where(act, s.p + dp, 0.0)
-        s.usx, s.usy, s.ufx, s.ufy = Usx, Usy, Ufx, Ufy
-
-        # phantom solids (phi < phi_res, no mass to speak of) move with the fluid
-        ph = act & (phi < o.phi_res)
-        if ph.any():
-            s.us[ph] = s.uf[ph]
-            s.vs[ph] = s.vf[ph]
-            phx_ = ph & np.roll(ph, 1, axis=1)
-            phy_ = ph & np.roll(ph, 1, axis=0)
-            Usx = np.where(phx_, Ufx, Usx)
-            Usy = np.where(phy_, Ufy, Usy)
-            s.usx, s.usy = Usx, Usy
+        forces = face_forces(self, K, Kw)
+        star = predictor(self, dt, forces)
+        (Usx, Usy), (cpx, cpy) = project(self, dt, forces, star)
 
         # --- solid fraction -----------------------------------------------------------------------
-        phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, h, dt, g.volume, g.group,
+        phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, g.h, dt, g.volume, g.group,
                                                self.phi_max, o.limited)
         if o.implicit_solid_pressure:
-            phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpress[0], cpress[1], phx, phy, pfx, pfy)
+            phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpx, cpy, forces.phx, forces.phy,
+                                                         forces.pfx, forces.pfy)
         s.phi = phi_adv
         self._stop_solids_at_the_wall()
         self._relax_pressure_shear_rate(dt)
@@ -819,71 +595,9 @@ class ContinuumSolver:
         s.vs[k] -= vn * ny_
 
     def _implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy):
-        """Linearised backward-Euler solid pressure: the solid flux answers the NEW pressure
-        ``p_s(phi^n) + (dp_s/dphi)(phi^{n+1} - phi^n)``; the old-pressure part is already in the
-        explicit update ``phi_adv``, the rest is a diffusion of the increment,
-        ``(V + dt L_D) dphi = V (phi_adv - phi^n)``, ``L_D`` the graph Laplacian of the face
-        coefficients ``D_f = a_f phi_f c_f (dp_s/dphi)_f`` (``c_f`` the solid face velocity per unit
-        face force, ``(dp_s/dphi)_f`` the smaller of the two cells': no coupling into a cell without
-        stiffness, e.g. across the free surface). Conservative (rows of ``L_D`` sum to 0) and
-        unconditionally stable: no acoustic time-step limit (OpenFOAM's implicit phase pressure).
-        The solid face and cell velocities get the matching correction, and the fluid the opposite
-        volume flux, so the mixture flux stays divergence free.
-        ``implicit_pressure_iterations > 1``: Picard iterations on the nonlinear backward Euler, the
-        stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
-        last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
-        in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
-        at ``c dt/h`` of 4-5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
-        slump, the second solve does not (docs/models.md)."""
-        s, g = self.state, self.grid
-        act = g.active
-        h = g.h
-        # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
-        # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
-        # nonzero shear-induced stiffness that would otherwise couple the whole drum)
-        live = act & (phi > self.opt.phi_cfl)
-        gamma_p = self.pressure_shear_rate()
-        stiff = np.where(live, self.pressure_stiffness(phi, gamma_p), 0.0)
-        V = np.where(act, g.volume, 1.0)
-        incr = np.zeros(g.shape)
-        solves = max(1, self.opt.implicit_pressure_iterations)
-        p0 = self._state_pressure(phi, gamma_p) if solves > 1 else None
-        for it in range(solves):
-            if it > 0:
-                # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
-                # under-predicts a compression's pressure), the tangent one where it is tiny
-                p1 = self.pressure_of(np.clip(phi + incr, 0.0, self.phi_max - 1e-12), gamma_p)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    sec = np.maximum((p1 - p0) / incr, 0.0)
-                stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)
-            sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
-            sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
-            Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
-            Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
-            if not (Dx.any() or Dy.any()):
-                return phi_adv
-            _, _, v = op.poisson_matrix(self.index, g.ax, g.ay, Dx, Dy)
-            A = self._solid_pressure_solver.values(v * dt, V[act])
-            incr = np.zeros(g.shape)
-            incr[act] = self._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
-        # velocity corrections that carry the diffusive flux a h phi_f dU = -a D_f d(incr)
-        gx, gy = op.face_gradients(incr, g.ax, g.ay, h)
-        dUx = -cpx * sx * gx
-        dUy = -cpy * sy * gy
-        s.usx = s.usx + dUx
-        s.usy = s.usy + dUy
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fx = np.where(pfx > 0, phx / np.where(pfx > 0, pfx, 1.0), 0.0)
-            fy = np.where(pfy > 0, phy / np.where(pfy > 0, pfy, 1.0), 0.0)
-        s.ufx = s.ufx - fx * dUx
-        s.ufy = s.ufy - fy * dUy
-        cu, cv = op.face_to_cell(dUx, dUy, g.ax, g.ay, g.alpha)
-        fu, fv = op.face_to_cell(fx * dUx, fy * dUy, g.ax, g.ay, g.alpha)
-        s.us = np.where(act, s.us + cu, 0.0)
-        s.vs = np.where(act, s.vs + cv, 0.0)
-        s.uf = np.where(act, s.uf - fu, 0.0)
-        s.vf = np.where(act, s.vf - fv, 0.0)
-        return np.where(act, phi + incr, 0.0)
+        """The implicit solid pressure on ``phi_adv``
+        (:func:`.solid_pressure.implicit_pressure_correction`)."""
+        return implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy)
 
     def run(self, duration: float, max_steps: int = 10**7, callback=None) -> Fields:
         """Advance by ``duration`` [s] (the last step shortened to land on it); ``callback(solver)``

@@ -1,0 +1,91 @@
+"""The implicit solid pressure of step 6 of :class:`.solver.ContinuumSolver`: a linearised
+backward-Euler solid pressure, optionally iterated (Picard, secant stiffness), applied to the
+explicitly advected solid fraction.
+
+The solid flux answers the NEW pressure ``p_s(phi^n) + (dp_s/dphi)(phi^{n+1} - phi^n)``; the
+old-pressure part is already in the explicit update ``phi_adv``, the rest is a diffusion of the
+increment::
+
+    (V + dt L_D) dphi = V (phi_adv - phi^n),      D_f = a_f phi_f c_f (dp_s/dphi)_f
+
+``L_D`` the graph Laplacian of the face coefficients ``D_f`` (``c_f`` the solid face velocity per
+unit face force, ``(dp_s/dphi)_f`` the smaller of the two cells': no coupling into a cell without
+stiffness, e.g. across the free surface). Conservative (rows of ``L_D`` sum to 0) and
+unconditionally stable: no acoustic time-step limit (OpenFOAM's implicit phase pressure).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from drumflow.models.continuum import operators as op
+
+
+def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy) -> np.ndarray:
+    """The solid fraction after the implicit solid pressure, from ``phi`` (the step's old one) and
+    ``phi_adv`` (advected with the old pressure); ``cpx, cpy`` the solid face velocity per unit face
+    force, ``phx .. pfy`` the face fractions of the step. The solid face and cell velocities of the
+    solver's state get the matching correction, and the fluid the opposite volume flux, so the
+    mixture flux stays divergence free.
+    ``implicit_pressure_iterations > 1``: Picard iterations on the nonlinear backward Euler, the
+    stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
+    last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
+    in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
+    at ``c dt/h`` of 4-5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
+    slump, the second solve does not."""
+    s, g = solver.state, solver.grid
+    act = g.active
+    # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
+    # which keeps the factorised system to the bed (phantom solids of 1e-10 in the air have a
+    # nonzero shear-induced stiffness that would otherwise couple the whole drum)
+    live = act & (phi > solver.opt.phi_cfl)
+    gamma_p = solver.pressure_shear_rate()
+    stiff = np.where(live, solver.pressure_stiffness(phi, gamma_p), 0.0)
+    V = np.where(act, g.volume, 1.0)
+    incr = np.zeros(g.shape)
+    solves = max(1, solver.opt.implicit_pressure_iterations)
+    p0 = solver._state_pressure(phi, gamma_p) if solves > 1 else None
+    for it in range(solves):
+        if it > 0:
+            # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
+            # under-predicts a compression's pressure), the tangent one where it is tiny
+            p1 = solver.pressure_of(np.clip(phi + incr, 0.0, solver.phi_max - 1e-12), gamma_p)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                sec = np.maximum((p1 - p0) / incr, 0.0)
+            stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)
+        sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
+        sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
+        Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
+        Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
+        if not (Dx.any() or Dy.any()):
+            return phi_adv
+        _, _, v = op.poisson_matrix(solver.index, g.ax, g.ay, Dx, Dy)
+        A = solver._solid_pressure_solver.values(v * dt, V[act])
+        incr = np.zeros(g.shape)
+        incr[act] = solver._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
+    _correct_velocities(solver, incr, cpx, cpy, sx, sy, phx, phy, pfx, pfy)
+    return np.where(act, phi + incr, 0.0)
+
+
+def _correct_velocities(solver, incr, cpx, cpy, sx, sy, phx, phy, pfx, pfy) -> None:
+    """Velocity corrections that carry the diffusive flux ``a h phi_f dU = -a D_f d(incr)`` of the
+    solid-fraction increment ``incr``: the solids' face and cell velocities, and the opposite
+    volume flux for the fluid."""
+    s, g = solver.state, solver.grid
+    act = g.active
+    gx, gy = op.face_gradients(incr, g.ax, g.ay, g.h)
+    dUx = -cpx * sx * gx
+    dUy = -cpy * sy * gy
+    s.usx = s.usx + dUx
+    s.usy = s.usy + dUy
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fx = np.where(pfx > 0, phx / np.where(pfx > 0, pfx, 1.0), 0.0)
+        fy = np.where(pfy > 0, phy / np.where(pfy > 0, pfy, 1.0), 0.0)
+    s.ufx = s.ufx - fx * dUx
+    s.ufy = s.ufy - fy * dUy
+    cu, cv = op.face_to_cell(dUx, dUy, g.ax, g.ay, g.alpha)
+    fu, fv = op.face_to_cell(fx * dUx, fy * dUy, g.ax, g.ay, g.alpha)
+    s.us = np.where(act, s.us + cu, 0.0)
+    s.vs = np.where(act, s.vs + cv, 0.0)
+    s.uf = np.where(act, s.uf - fu, 0.0)
+    s.vf = np.where(act, s.vf - fv, 0.0)
