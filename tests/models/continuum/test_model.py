@@ -177,9 +177,15 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
     assert build_case({}).model.continuum is None          # other models carry no continuum table
     again = build_case(case.to_dict())
     assert again.model.continuum == case.model.continuum   # resolved case round-trips
-    for bad, field in (({"courant": 2.0}, "model.continuum.courant"),
+    numerics = build_case({"model": {"kind": "continuum", "continuum": {"numerics": {"courant": 0.5}}}})
+    assert "[model.continuum.numerics]" in numerics.to_toml()
+    assert build_case(numerics.to_dict()).model.continuum == numerics.model.continuum
+    for bad, field in (({"numerics": {"courant": 2.0}}, "model.continuum.numerics.courant"),
+                       ({"courant": 0.5}, "model.continuum.courant: a numerical setting, set in "
+                                          "[model.continuum.numerics]"),
                        ({"steady_ke_tol": 0.0}, "model.continuum.steady_ke_tol"),
                        ({"checkpoint_interval_s": -1}, "model.continuum.checkpoint_interval_s"),
+                       ({"numerics": {"courantt": 0.5}}, "model.continuum.numerics.courantt"),
                        ({"courantt": 0.5}, "model.continuum.courantt")):
         with pytest.raises(CaseError) as err:
             build_case({"model": {"kind": "continuum", "continuum": bad}})
@@ -187,14 +193,31 @@ def test_schema_fills_model_continuum_and_rejects_bad_values():
         assert "\n" not in msg and msg.startswith(field), msg
 
 
+def test_a_mesh_too_coarse_for_a_flowing_layer_is_refused_before_any_work():
+    """l/R above 1/8 puts the thinnest flowing layer of 001's Table I drums (0.13 R by the mu(I)
+    estimate) inside one cell: the case is refused in one line naming the field, the value and the
+    coarsest useful mesh; the meshes of the tests and validations (1/8 to 1/37.5) are allowed."""
+    for coarse in (0.5, 0.2, 0.13):
+        with pytest.raises(CaseError) as err:
+            build_case({"model": {"kind": "continuum", "continuum": {"cell_size_over_radius": coarse}}})
+        msg = str(err.value)
+        assert "\n" not in msg and msg.startswith(f"model.continuum.cell_size_over_radius = {coarse!r}: too coarse")
+        assert "l/R = 1/8 (0.125)" in msg
+    for fine in (1 / 8, 1 / 10, 1 / 15, 1 / 20, 1 / 37.5):
+        case = build_case({"model": {"kind": "continuum", "continuum": {"cell_size_over_radius": fine}}})
+        assert case.model.continuum.cell_size_over_radius == fine
+
+
 def test_numerical_options_reach_the_solver():
-    """``stress_solve``, ``acoustic_courant_implicit``, ``acoustic_courant_start_up`` (for the first
+    """The keys of [model.continuum.numerics] ``stress_solve``, ``acoustic_courant_implicit``,
+    ``acoustic_courant_start_up`` (for the first
     ``start_up_s``, 0.5 s), ``max_time_step_s``, ``implicit_pressure_iterations`` and
     ``shear_pressure_relaxation_time_s`` (defaults by closure: 6, 4, 2.5e-3 s, 2 and none with
     kinetic theory; 8, 8, 2e-3 s, 1 and sqrt(d/g)/4 with mu(I)'s eq11_shear, none with its eq11)
     arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
-    groups; out-of-range values are refused."""
+    groups; out-of-range values are refused. The defaults by closure are the table
+    drumflow.case.continuum.CLOSURE_DEFAULTS."""
     def setup(**cont):
         case = build_case({"model": {"kind": "continuum", "continuum": dict(STABLE, **cont)}})
         return cm.build_solver(case, cm.settings_of(case))
@@ -208,23 +231,24 @@ def test_numerical_options_reach_the_solver():
     assert mu.pressure_rate_relaxation_time == 0.0   # STABLE's eq11 reads no shear rate
     shear = options(pressure_model="eq11_shear")
     assert shear.pressure_rate_relaxation_time == pytest.approx(0.25 * math.sqrt(2e-3 / 9.80665), rel=1e-12)
-    assert options(pressure_model="eq11_shear",
-                   shear_pressure_relaxation_time_s=0.01).pressure_rate_relaxation_time == 0.01
+    assert options(pressure_model="eq11_shear", numerics={
+        "shear_pressure_relaxation_time_s": 0.01}).pressure_rate_relaxation_time == 0.01
     assert mu.acoustic_courant_start_up == 8.0 and mu.start_up_time == 0.5
     kt = options(solid_stress="kinetic_theory")
     assert kt.acoustic_courant_implicit == 6.0 and kt.dt_max == 2.5e-3 and kt.implicit_pressure_iterations == 2
     assert kt.acoustic_courant_start_up == 4.0 and kt.pressure_rate_relaxation_time == 0.0
-    started = options(solid_stress="kinetic_theory", acoustic_courant_start_up=3.0, start_up_s=0.25)
+    started = options(solid_stress="kinetic_theory", numerics={"acoustic_courant_start_up": 3.0, "start_up_s": 0.25})
     assert started.acoustic_courant_start_up == 3.0 and started.start_up_time == 0.25
-    set_ = options(solid_stress="kinetic_theory", acoustic_courant_implicit=1.5, stress_solve="coupled",
-                   max_time_step_s=5e-4, implicit_pressure_iterations=3)
+    set_ = options(solid_stress="kinetic_theory", numerics={"acoustic_courant_implicit": 1.5, "stress_solve": "coupled",
+                                                            "max_time_step_s": 5e-4,
+                                                            "implicit_pressure_iterations": 3})
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
     assert set_.implicit_pressure_iterations == 3
     for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5},
                 {"implicit_pressure_iterations": 0}, {"shear_pressure_relaxation_time_s": -1e-3},
                 {"acoustic_courant_start_up": 0.0}, {"start_up_s": -1.0}):
-        with pytest.raises(CaseError, match=f"model.continuum.{next(iter(bad))}"):
-            build_case({"model": {"kind": "continuum", "continuum": bad}})
+        with pytest.raises(CaseError, match=f"model.continuum.numerics.{next(iter(bad))}"):
+            build_case({"model": {"kind": "continuum", "continuum": {"numerics": bad}}})
 
     def merged(grid):  # cells whose solid fraction is their group master's
         group = grid.group.ravel()
@@ -235,9 +259,9 @@ def test_numerical_options_reach_the_solver():
     assert merged(g).sum() == 20
     assert np.array_equal(merged(g), (alpha > 0) & (alpha < 0.01))
     assert not merged(setup(cell_size_over_radius=1 / 37.5, solid_stress="kinetic_theory",
-                            cut_cell_merge_alpha=0.0).grid).any()
+                            numerics={"cut_cell_merge_alpha": 0.0}).grid).any()
     assert not merged(setup(cell_size_over_radius=1 / 37.5).grid).any()   # mu(I)
-    assert merged(setup(cell_size_over_radius=1 / 37.5, cut_cell_merge_alpha=0.01).grid).sum() == 20
+    assert merged(setup(cell_size_over_radius=1 / 37.5, numerics={"cut_cell_merge_alpha": 0.01}).grid).sum() == 20
 
 
 def test_implicit_solid_pressure_factorises_only_the_bed():
@@ -295,7 +319,7 @@ def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     step capped at 1.5e-3 s instead of 1.525e-3: the splash itself is erratic)."""
     def after(steps, merge):
         case = build_case({"operation": {"speed_rpm": 20.0}, "model": {"kind": "continuum", "continuum": {
-            "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "cut_cell_merge_alpha": merge,
+            "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "numerics": {"cut_cell_merge_alpha": merge},
             "progress": False}}})
         setup = cm.build_solver(case, cm.settings_of(case))
         cm.initial_bed(setup.solver, case, "rest")
