@@ -16,6 +16,7 @@ from drumflow.measure.continuum import analyse_fields, grid_mixing_index, pore_p
 from drumflow.core.frames import DrumGeometry
 from drumflow.measure.measure import analyse_particles, measure
 from drumflow.measure.synthetic import synthetic_bed
+from drumflow import api
 from drumflow.case import build_case
 
 R = 0.075
@@ -42,7 +43,7 @@ def test_continuum_fields_measure_like_particles(tmp_path):
     assert m["zone_mass_fractions"]["sliding_layer"] == pytest.approx(pm.metrics["zone_mass_fractions"]["sliding_layer"], abs=0.05)
     # through measure() from a file
     ds.to_netcdf(tmp_path / "fields.nc")
-    m2 = measure(tmp_path / "fields.nc", geometry=geom, out=tmp_path / "o")
+    m2 = api.measure(tmp_path / "fields.nc", out=tmp_path / "o", geometry=geom)
     assert m2["angle_of_repose_deg"] == pytest.approx(m["angle_of_repose_deg"])
     with pytest.raises(ValueError, match="need the drum"):
         measure(tmp_path / "fields.nc")

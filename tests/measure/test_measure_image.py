@@ -11,9 +11,10 @@ import matplotlib.image as mpimg
 import numpy as np
 import pytest
 
+from drumflow import api
 from drumflow.core.frames import DrumGeometry, ParticleFrames, prepare_frames
 from drumflow.measure.image import find_drum_circle, image_surface, render_end_view
-from drumflow.measure.measure import analyse_particles, measure
+from drumflow.measure.measure import analyse_particles
 from drumflow.measure.synthetic import synthetic_bed
 from drumflow.measure.readers import read_source
 
@@ -45,7 +46,7 @@ def test_png_series_of_a_liggghts_bed_through_measure(tmp_path):
     for k, f in enumerate(dfr.frames):
         img, _ = render_end_view(ParticleFrames((f,)), 0.04, blur_px=1.5, noise=0.08, seed=k)
         mpimg.imsave(tmp_path / f"frame_{k:02d}.png", img, cmap="gray", vmin=0, vmax=1)
-    m = measure(str(tmp_path / "frame_*.png"), geometry=DrumGeometry(0.04), out=tmp_path / "out")
+    m = api.measure(str(tmp_path / "frame_*.png"), out=tmp_path / "out", geometry=DrumGeometry(0.04))
     assert m["source_kind"] == "image" and m["n_frames"] == 5 and m["model"] == "measured"
     assert abs(m["angle_of_repose_deg"] - particle_angle) < 1.0
     assert m["angle_of_repose_stderr_deg"] > 0 and m["regime"] == "rolling"

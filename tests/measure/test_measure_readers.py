@@ -16,7 +16,9 @@ from drumflow.core.frames import DrumGeometry, ParticleFrames, make_frame, prepa
 from drumflow.measure.readers import read_source, source_kind
 from drumflow.measure.readers.lammps_dump import read_lammps_dump, write_lammps_dump
 from drumflow.measure.readers.vtk import read_pvd, read_vtk_frame
-from drumflow.run.vtk import VTKDocument, write_particle_series, write_vtp, write_vtu
+import xml.etree.ElementTree as ET
+
+from drumflow.run.vtk import write_particle_series, write_vtp, write_vtu
 
 
 def _frames(n=50, T=3, omega=True, seed=0):
@@ -95,15 +97,21 @@ def test_dump_with_wrong_value_count_names_the_step(tmp_path):
         read_lammps_dump(tmp_path / "w.dump")
 
 
-@pytest.mark.parametrize("writer,fmt", [(write_vtp, "appended"), (write_vtp, "ascii"), (write_vtu, "appended"), (write_vtu, "ascii")])
-def test_vtk_round_trip(tmp_path, writer, fmt):
+@pytest.mark.parametrize("writer", [write_vtp, write_vtu])
+def test_vtk_round_trip(tmp_path, writer):
     fr = _frames(T=1)
     f = fr.frames[0]
-    p = writer(tmp_path / ("a." + writer.__name__[-3:]), f, fmt=fmt)
+    p = writer(tmp_path / ("a." + writer.__name__[-3:]), f)
     g = read_vtk_frame(p)
     _same(ParticleFrames((f,)), ParticleFrames((g,)))
-    doc = VTKDocument(p)
-    assert doc.root.get("version") == "1.0" and doc.root.get("header_type") == "UInt64"
+    root = ET.parse(p).getroot()
+    assert root.get("version") == "1.0" and root.get("header_type") == "UInt64"
+    kind = {"write_vtp": "PolyData", "write_vtu": "UnstructuredGrid"}[writer.__name__]
+    piece = root.find(f"{kind}/Piece")
+    assert root.get("type") == kind and piece.get("NumberOfPoints") == str(f.n)
+    if kind == "PolyData":  # one vertex per particle, so ParaView draws the points
+        assert piece.get("NumberOfVerts") == str(f.n) and piece.find("Verts/DataArray[@Name='connectivity']") is not None
+    assert root.find(f"{kind}/FieldData/DataArray[@Name='TimeValue']").get("NumberOfTuples") == "1"
 
 
 def test_pvd_series_round_trip(tmp_path):

@@ -1,6 +1,6 @@
 """Coarse-grained cross-section fields of particle data.
 
-Kernel (stated, as SPEC.md asks): particle centres are binned on a square (x, y) grid of cell size
+Kernel (stated with every measurement, in ``metrics['kernel']``): particle centres are binned on a square (x, y) grid of cell size
 ``h`` covering the drum's cross-section (the sums over all particles of the whole drum length and
 over all frames), and the binned sums are convolved with a normalised Gaussian of standard
 deviation ``w`` (``scipy.ndimage.gaussian_filter``, truncated at 3 w, zero outside the grid). This is

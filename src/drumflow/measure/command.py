@@ -1,19 +1,24 @@
 """``drumflow measure SOURCE [--case CASE.toml | --radius R --axis z --center X,Y --rpm N] --out DIR``
 
-A typer-shaped command function (registered by the CLI); bad input raises
-:class:`drumflow.case.CaseError` or ValueError with a one-line message.
+The options of the command, parsed into a drum geometry and an image circle
+(:func:`geometry_from_options`, :func:`parse_circle`), and :func:`measure_command`, the typer-shaped
+command function the CLI registers; bad input raises :class:`drumflow.case.CaseError` or
+ValueError with a one-line message.
 """
 
 from __future__ import annotations
 
 import json
 import math
+from dataclasses import replace
 from pathlib import Path
 from typing import Annotated, Optional
 
 import typer
 
+from drumflow.case import load_case
 from drumflow.core.frames import AXES, DrumGeometry
+from drumflow.measure.image import Circle
 
 
 def parse_center(text: Optional[str]) -> tuple[float, float]:
@@ -33,8 +38,6 @@ def parse_circle(text: Optional[str]):
     """'CX,CY,R' [px] -> :class:`drumflow.measure.image.Circle` (None when not given)."""
     if text is None:
         return None
-    from drumflow.measure.image import Circle
-
     try:
         cx, cy, r = (float(v) for v in text.split(","))
     except ValueError:
@@ -53,8 +56,6 @@ def geometry_from_options(case: Optional[Path], radius: Optional[float], axis: s
         raise ValueError(f"--axis {axis!r}: must be one of {', '.join(AXES)} (gravity is -y)")
     c = parse_center(center)
     if case is not None:
-        from drumflow.case import load_case
-
         cs = load_case(case)
         geom = DrumGeometry.from_case(cs, center=c, axis=axis)
         upd = {}
@@ -65,8 +66,6 @@ def geometry_from_options(case: Optional[Path], radius: Optional[float], axis: s
         if length is not None:
             upd["length_m"] = length
         if upd:
-            from dataclasses import replace
-
             geom = replace(geom, **upd)
         return geom
     if radius is None:
@@ -92,10 +91,12 @@ def measure_command(
     circle: Annotated[Optional[str], typer.Option("--circle", help="images: drum circle 'CX,CY,R' in pixels")] = None,
 ) -> dict:
     """Measure SOURCE and write metrics.json, fields.nc and figures/ to OUT; prints the main metrics."""
-    from drumflow.measure.measure import measure
+    # the command composes measure -> report through the API; it belongs to cli.py (above the
+    # API), where it moves next: until then this is the one import of the API below it
+    from drumflow.api import measure
 
     geom = geometry_from_options(case, radius, axis, center, rpm, length)
-    metrics = measure(source, geometry=geom, case=case, out=out, timestep_s=dt, image_circle=parse_circle(circle))
+    metrics = measure(source, out=out, case=case, geometry=geom, timestep_s=dt, image_circle=parse_circle(circle))
     keys = ("regime", "angle_of_repose_deg", "angle_of_repose_max_local_deg", "flowing_depth_m",
             "surface_velocity_max_m_s")
     print(json.dumps({k: metrics[k] for k in keys if k in metrics}, indent=1))

@@ -16,8 +16,8 @@ Fields are resampled (bilinear) on the measurement grid covering [-R, R]^2 with 
 spacing; no further kernel is applied (w = one cell). Time-dependent fields are averaged over
 time; each time gives its own surface for the angle's uncertainty.
 
-Grid mixing index on volume fractions (002; REFERENCES.md "Rose ... applies to continuum volume
-fractions"): per cell the concentration c = phi_a / (phi_a + phi_b); P the solids-volume-weighted
+Grid mixing index on volume fractions (002; Rose (1959), Trans. Inst. Chem. Eng. 37, 47: on grid
+cells the index applies to continuum volume fractions): per cell the concentration c = phi_a / (phi_a + phi_b); P the solids-volume-weighted
 mean of c; s^2 = sum w (c - P)^2 / sum w with w = (phi_a + phi_b) cell volume; Lacey without
 sampling noise (a continuum has none, sr = 0): M = 1 - s^2 / (P(1-P)); Rose M_R = 1 - s / sqrt(P(1-P)).
 
@@ -34,10 +34,15 @@ from typing import Optional
 import numpy as np
 from scipy.interpolate import RegularGridInterpolator
 
-from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION, CrossSectionFields, CrossSectionGrid, bulk_solid_fraction, shear_rate
+from drumflow import __version__
+from drumflow.core import numbers
 from drumflow.core.frames import DrumGeometry
+from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION, CrossSectionFields, CrossSectionGrid, bulk_solid_fraction, shear_rate
 from drumflow.measure.layer import measure_layer
+from drumflow.measure.regime import detect_regime
+from drumflow.measure.result import Measurement, dimensionless_groups
 from drumflow.measure.surface import measure_surface
+from drumflow.measure.zones import measure_zones
 
 ALIASES = {
     "phi": ("solid_fraction", "phi_s", "alpha_s", "alpha_solid"),
@@ -115,8 +120,6 @@ def grid_mixing_index(phi_a: np.ndarray, phi_b: np.ndarray) -> dict:
 
 def pore_pressure_curve(phi: np.ndarray, pore: np.ndarray, case, omega: float, bin_width: float = 0.02):
     """(phi_s bin centres, mean K per bin) of 001 Fig. 8 (module docstring)."""
-    from drumflow.core import numbers
-
     m = case.material
     K = numbers.pore_pressure_number(pore, omega, case.drum.radius_m, m.particle_diameter_m, m.particle_density_kg_m3,
                                      case.fluid.density_kg_m3, case.fluid.viscosity_pa_s, case.operation.gravity_m_s2)
@@ -131,13 +134,15 @@ def pore_pressure_curve(phi: np.ndarray, pore: np.ndarray, case, omega: float, b
 
 
 def analyse_fields(ds, geometry: DrumGeometry, case=None, particle_diameter_m: Optional[float] = None) -> dict:
-    """Metrics of a continuum dataset on the particle definitions (``source_kind = "continuum"``).
-    ``geometry.omega_rad_s`` (or the case's) is needed for the layer and zones."""
-    from drumflow import __version__
-    from drumflow.measure.measure import Measurement, _groups
-    from drumflow.measure.regime import detect_regime
-    from drumflow.measure.zones import measure_zones
+    """Metrics of a continuum dataset on the particle definitions (``source_kind = "continuum"``)."""
+    return analyse_fields_measurement(ds, geometry, case, particle_diameter_m).metrics
 
+
+def analyse_fields_measurement(ds, geometry: DrumGeometry, case=None,
+                               particle_diameter_m: Optional[float] = None) -> Measurement:
+    """Measure a continuum dataset on the particle definitions (``source_kind = "continuum"``;
+    the measurement has no particle frames). ``geometry.omega_rad_s`` (or the case's) is needed
+    for the layer and zones."""
     d = particle_diameter_m or (case.material.particle_diameter_m if case is not None else geometry.radius_m / 40)
     omega = geometry.omega_rad_s if geometry.omega_rad_s is not None else (case.operation.omega_rad_s if case is not None else None)
     if omega is None:
@@ -147,7 +152,7 @@ def analyse_fields(ds, geometry: DrumGeometry, case=None, particle_diameter_m: O
     surf = measure_surface(f.solid_fraction, f.frame_solid_fraction, f.grid.centers, geometry.radius_m, phi_b, d)
     lay = measure_layer(f, surf.chord, omega, phi_b) if surf is not None else None
     m = {"drumflow_version": __version__, "model": "measured", "source_kind": "continuum"}
-    m.update(_groups(omega, geometry.radius_m, case))
+    m.update(dimensionless_groups(omega, geometry.radius_m, case))
     m["omega_rad_s"] = omega
     m["solid_fraction_bulk"] = phi_b
     m["n_frames"] = int(f.frame_solid_fraction.shape[0])
@@ -180,4 +185,4 @@ def analyse_fields(ds, geometry: DrumGeometry, case=None, particle_diameter_m: O
         p = _resample(pore, f.grid).mean(0)
         centres, K = pore_pressure_curve(f.solid_fraction, p, case, omega)
         m["pore_pressure_number"] = {"phi_s": centres.tolist(), "K": K.tolist()}
-    return m
+    return meas

@@ -1,14 +1,16 @@
 """Measurement of end-view photographs of a drum.
 
 1. Drum circle (when not given): edges are the pixels whose smoothed gradient magnitude (Gaussian
-   sigma 1.5 px, Sobel) is in the top 3 %; a RANSAC circle fit (circles through random edge triples,
-   radius at least a quarter of the smaller image side, scored by the edge pixels within 2 px of
-   them) keeps the circle with most support, refined by an algebraic least-squares (Kasa) fit of its
-   inliers. The drum's rim (and the bed's contact with the wall) is the longest circular edge; of a
-   rim's two concentric edges the inner one (the inside wall) is kept: the innermost concentric
-   edge circle holding at least 40 % of the best circle's edge pixels.
+   sigma 1.5 px, Sobel) is in the top 3 %; a RANSAC circle fit (``skimage.measure.ransac`` with
+   ``CircleModel``: circles through random edge triples, radius between a quarter of the smaller
+   and three quarters of the larger image side, inliers the edge pixels within 2 px, refitted by
+   total least squares on the inliers of the best) gives the circle with most support. The drum's
+   rim (and the bed's contact with the wall) is the longest circular edge; of a rim's two
+   concentric edges the inner one (the inside wall) is kept: the innermost concentric edge circle
+   holding at least 40 % of the best circle's edge pixels, refitted on its own edge pixels.
 2. Bed segmentation: inside the circle (shrunk by 3 % to leave the rim out) the grey levels are split
-   by Otsu's threshold; the bed is the class that holds the bottom of the drum.
+   by Otsu's threshold (``skimage.filters.threshold_otsu``, 256 bins); the bed is the class that
+   holds the bottom of the drum.
 3. Surface: the bed mask is averaged over a Gaussian of 2 px and, per pixel column, the highest
    point where it crosses 1/2 is the surface (as for particles: the half-value contour); heights are
    converted to metres with the drum radius (given in metres, or in units of R when unknown).
@@ -16,20 +18,30 @@
    (:mod:`drumflow.measure.surface`); over a series of frames, the mean and its standard error.
 
 Photographs are assumed to look along the drum axis from +z (so that positive omega, counter-
-clockwise, lifts the bed on the image's right); pass ``mirror=True`` for a view from -z.
+clockwise, lifts the bed on the image's right); pass ``mirror=True`` for a view from -z. The figure
+of an image measurement is drawn by :mod:`drumflow.report.measurement`.
 """
 
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Optional
 
 import numpy as np
 from scipy import ndimage
+from skimage.filters import threshold_otsu
+from skimage.measure import CircleModel, ransac
 
-from drumflow.measure.surface import autocorrelation_n_eff, fit_chord, max_local_angle, s_shape_index_deg
+from drumflow import __version__
+from drumflow.measure.surface import (S_SHAPE_THRESHOLD_DEG, autocorrelation_n_eff, fit_chord, max_local_angle,
+                                      s_shape_index_deg)
+
+#: an edge pixel within this distance of a circle supports it [px]
+RIM_TOLERANCE_PX = 2.0
+#: RANSAC stops once a sample free of outliers has been drawn with this probability
+RANSAC_CONFIDENCE = 0.99
 
 
 @dataclass(frozen=True)
@@ -39,53 +51,35 @@ class Circle:
     r: float  # [px]
 
 
-def _kasa(x: np.ndarray, y: np.ndarray) -> Circle:
-    A = np.column_stack([x, y, np.ones_like(x)])
-    b = x * x + y * y
-    c, *_ = np.linalg.lstsq(A, b, rcond=None)
-    cx, cy = 0.5 * c[0], 0.5 * c[1]
-    return Circle(float(cx), float(cy), float(math.sqrt(c[2] + cx * cx + cy * cy)))
+def _circle_fit(points: np.ndarray) -> Optional[Circle]:
+    """Least-squares circle through points (x, y) [px] (skimage's CircleModel); None if degenerate."""
+    model = CircleModel.from_estimate(points)
+    if not model:
+        return None
+    return Circle(float(model.center[0]), float(model.center[1]), float(model.radius))
 
 
 def find_drum_circle(grey: np.ndarray, seed: int = 0, trials: int = 3000) -> Circle:
     """The drum's circle in an end-view image (module docstring, step 1); ValueError if none."""
     g = ndimage.gaussian_filter(grey, 1.5)
     mag = np.hypot(ndimage.sobel(g, 0), ndimage.sobel(g, 1))
-    thr = np.quantile(mag, 0.97)
-    rows, cols = np.nonzero(mag >= thr)
+    rows, cols = np.nonzero(mag >= np.quantile(mag, 0.97))
     if len(rows) < 20:
         raise ValueError("image has too few edges to find the drum circle: give the circle (centre, radius in px)")
-    rng = np.random.default_rng(seed)
     pts = np.column_stack([cols, rows]).astype(np.float64)
-    sub = pts[rng.choice(len(pts), min(len(pts), 3000), replace=False)]
-    tri = pts[rng.integers(0, len(pts), (trials, 3))]
-    (x1, y1), (x2, y2), (x3, y3) = tri[:, 0].T, tri[:, 1].T, tri[:, 2].T
-    den = 2 * (x1 * (y2 - y3) + x2 * (y3 - y1) + x3 * (y1 - y2))
-    ok = np.abs(den) > 1e-9
-    s1, s2, s3 = x1 * x1 + y1 * y1, x2 * x2 + y2 * y2, x3 * x3 + y3 * y3
-    with np.errstate(invalid="ignore", divide="ignore"):
-        ux = (s1 * (y2 - y3) + s2 * (y3 - y1) + s3 * (y1 - y2)) / den
-        uy = (s1 * (x3 - x2) + s2 * (x1 - x3) + s3 * (x2 - x1)) / den
-    rr = np.hypot(x1 - ux, y1 - uy)
-    rmin = 0.25 * min(grey.shape)
-    ok &= (rr > rmin) & (rr < 0.75 * max(grey.shape)) & np.isfinite(rr)
-    if not ok.any():
+    r_min, r_max = 0.25 * min(grey.shape), 0.75 * max(grey.shape)
+
+    def plausible(model, *_):
+        return r_min < model.radius < r_max
+
+    with warnings.catch_warnings():  # "no inliers" is answered below with the reason
+        warnings.simplefilter("ignore")
+        model, inliers = ransac(pts, CircleModel, min_samples=3, residual_threshold=RIM_TOLERANCE_PX,
+                                max_trials=trials, is_model_valid=plausible, rng=seed,
+                                stop_probability=RANSAC_CONFIDENCE)
+    if model is None or inliers is None or not plausible(model):
         raise ValueError("no drum circle found in the image: give the circle (centre, radius in px)")
-    ux, uy, rr = ux[ok], uy[ok], rr[ok]
-    best, best_score = 0, -1
-    for k0 in range(0, len(rr), 500):
-        dist = np.abs(np.hypot(sub[None, :, 0] - ux[k0:k0 + 500, None], sub[None, :, 1] - uy[k0:k0 + 500, None]) - rr[k0:k0 + 500, None])
-        score = (dist < 2.0).sum(axis=1)
-        k = int(np.argmax(score))
-        if score[k] > best_score:
-            best, best_score = k0 + k, int(score[k])
-    c = Circle(float(ux[best]), float(uy[best]), float(rr[best]))
-    for _ in range(3):
-        d = np.abs(np.hypot(pts[:, 0] - c.cx, pts[:, 1] - c.cy) - c.r)
-        inl = pts[d < 3.0]
-        if len(inl) < 10:
-            break
-        c = _kasa(inl[:, 0], inl[:, 1])
+    c = Circle(float(model.center[0]), float(model.center[1]), float(model.radius))
     # a drum wall seen end-on has two concentric edges (inside and outside of the rim): the inner
     # wall is the innermost concentric edge circle with at least 40 % of the best one's support
     dist = np.hypot(pts[:, 0] - c.cx, pts[:, 1] - c.cy)
@@ -100,24 +94,9 @@ def find_drum_circle(grey: np.ndarray, seed: int = 0, trials: int = 3000) -> Cir
             k += 1
         r_in = 0.5 * (edges[k] + edges[k + 1])
         if r_in < c.r - 2.0:
-            sel = np.abs(dist - r_in) < 2.0
-            inner = _kasa(pts[sel, 0], pts[sel, 1])
-            c = inner if abs(inner.r - r_in) < 3.0 else Circle(c.cx, c.cy, float(r_in))
+            inner = _circle_fit(pts[np.abs(dist - r_in) < 2.0])
+            c = inner if inner is not None and abs(inner.r - r_in) < 3.0 else Circle(c.cx, c.cy, float(r_in))
     return c
-
-
-def otsu_threshold(values: np.ndarray, bins: int = 256) -> float:
-    """Otsu's threshold: the level maximising the between-class variance of a histogram."""
-    hist, edges = np.histogram(values, bins=bins)
-    mids = 0.5 * (edges[1:] + edges[:-1])
-    w0 = np.cumsum(hist)
-    w1 = w0[-1] - w0
-    m0 = np.cumsum(hist * mids)
-    mt = m0[-1]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        between = (mt * w0 / w0[-1] - m0) ** 2 / (w0 * w1)
-    between = np.nan_to_num(between)
-    return float(mids[int(np.argmax(between[:-1]))])
 
 
 def bed_mask(grey: np.ndarray, circle: Circle) -> np.ndarray:
@@ -125,7 +104,7 @@ def bed_mask(grey: np.ndarray, circle: Circle) -> np.ndarray:
     H, W = grey.shape
     yy, xx = np.mgrid[0:H, 0:W]
     inside = np.hypot(xx - circle.cx, yy - circle.cy) < 0.97 * circle.r
-    t = otsu_threshold(grey[inside])
+    t = threshold_otsu(grey[inside])
     bright = grey > t
     bottom = inside & (yy > circle.cy + 0.8 * circle.r)
     bed_is_bright = bright[bottom].mean() > 0.5 if bottom.any() else True
@@ -175,22 +154,33 @@ def image_surface(grey: np.ndarray, circle: Circle, radius_m: float = 1.0, mirro
                         s_shape_index_deg(x, y, chord), chord.slope > 0)
 
 
-def measure_images(series, geometry=None, case=None, out=None, dpi=None, circle: Optional[Circle] = None,
-                   mirror: bool = False) -> dict:
-    """Metrics of an :class:`~drumflow.measure.readers.image.ImageSeries` (SPEC keys the image gives:
-    angle of repose, regime from the surface shape; ``source_kind = "image"``)."""
-    from drumflow import __version__
+@dataclass(frozen=True)
+class ImageMeasurement:
+    """What was measured on a series of images: the images, each one's drum circle and surface
+    (None where no surface was found), the drum radius [m], the view and the metrics."""
 
-    radius_m = geometry.radius_m if geometry is not None else (case.drum.radius_m if case is not None and hasattr(case, "drum") else 1.0)
-    circles, surfs = [], []
-    for img in series.images:
-        c = circle or find_drum_circle(img)
-        circles.append(c)
-        s = image_surface(img, c, radius_m, mirror)
-        if s is not None:
-            surfs.append(s)
+    series: object  # an ImageSeries
+    circles: tuple[Circle, ...]
+    surfaces: tuple[Optional[ImageSurface], ...]
+    radius_m: float
+    mirror: bool
+    metrics: dict
+
+
+def measure_images(series, geometry=None, case=None, circle: Optional[Circle] = None,
+                   mirror: bool = False) -> ImageMeasurement:
+    """Measure an :class:`~drumflow.measure.readers.image.ImageSeries`: the metrics an image gives
+    (angle of repose, both definitions, regime from the surface shape; ``source_kind = "image"``)."""
+    if geometry is not None:
+        radius_m = geometry.radius_m
+    else:
+        radius_m = case.drum.radius_m if case is not None else 1.0
+    circles = tuple(circle or find_drum_circle(img) for img in series.images)
+    surfaces = tuple(image_surface(img, c, radius_m, mirror) for img, c in zip(series.images, circles))
+    surfs = [s for s in surfaces if s is not None]
     if not surfs:
-        raise ValueError("no bed surface found in the image(s): check the drum circle and the contrast")
+        paths = ", ".join(series.paths[:3]) + (" ..." if len(series.paths) > 3 else "")
+        raise ValueError(f"{paths}: no bed surface found in the image(s): check the drum circle and the contrast")
     fit = np.array([s.angle_fit_deg for s in surfs])
     n_eff = autocorrelation_n_eff(fit)
     m = {
@@ -205,29 +195,9 @@ def measure_images(series, geometry=None, case=None, out=None, dpi=None, circle:
         "drum_circle_px": {"cx": circles[0].cx, "cy": circles[0].cy, "r": circles[0].r},
         "geometry": {"radius_m": radius_m, "units": "m" if radius_m != 1.0 or geometry is not None else "R"},
     }
-    from drumflow.measure.surface import S_SHAPE_THRESHOLD_DEG
-
     m["regime"] = "cascading" if m["surface_s_index_deg"] > S_SHAPE_THRESHOLD_DEG else "rolling"
     m["regime_evidence"] = {"s_index_deg": m["surface_s_index_deg"], "from": "surface shape only"}
-    if out is not None and dpi is not None:
-        from drumflow.report.figures import new_figure, save_figure
-
-        fig = new_figure(6, 6)
-        ax = fig.add_subplot()
-        img = series.images[-1]
-        ax.imshow(img, cmap="gray")
-        c = circles[-1]
-        t = np.linspace(0, 2 * math.pi, 361)
-        ax.plot(c.cx + c.r * np.cos(t), c.cy + c.r * np.sin(t), color="tab:orange", lw=1)
-        s = surfs[-1]
-        sc = c.r / radius_m
-        xs = s.x_m * (-1 if mirror else 1)
-        ax.plot(c.cx + xs * sc, c.cy - s.heights_m * sc, color="tab:blue", lw=1,
-                label=f"surface, fit {s.angle_fit_deg:.2f} deg")
-        ax.legend(fontsize=7)
-        save_figure(fig, Path(out) / "figures" / "image_surface.png", dpi)
-        m["figures"] = ["image_surface"]
-    return m
+    return ImageMeasurement(series, circles, surfaces, radius_m, mirror, m)
 
 
 def render_end_view(frames, radius_m: float, size_px: int = 600, blur_px: float = 1.0, noise: float = 0.05,

@@ -21,7 +21,7 @@ component along the surface, u_t = u . t (t the downhill unit vector), is follow
   to the wall: u_t, u_n, phi, theta.
 * Surface velocity: u_t at the measured surface point of each station; the maximum is
   ``surface_velocity_max_m_s``.
-* Kinematic balance (REFERENCES.md): below the layer the bed turns as a solid body, so the flux
+* Kinematic balance (mass conservation): below the layer the bed turns as a solid body, so the flux
   through the mid-chord normal, per unit axial length and in bulk-equivalent volume, is
   Q_down = int (phi / phi_b) max(u_t, 0) dzeta, which must equal Q_up = int (phi / phi_b)
   max(-u_t, 0) dzeta, and both are close to omega L^2 / 2 (exact for a thin layer:

@@ -1,64 +1,43 @@
-"""``measure``: one analysis for every particle source -> metrics, fields and figures.
+"""``measure``: one analysis for every source -> a measurement (metrics and what the figures need).
 
 :func:`analyse_particles` computes everything from :class:`~drumflow.core.frames.ParticleFrames`
 and a :class:`~drumflow.core.frames.DrumGeometry` and returns a :class:`Measurement`;
-:func:`measure` reads a source (path/glob or frames), resolves the geometry (explicit geometry >
-case > inferred from the data), analyses it and, with ``out``, writes ``metrics.json``,
-``fields.nc`` and ``figures/*.png`` (atomically).
+:func:`analyse_source` reads a source (path/glob, frames or continuum fields), resolves the
+geometry (explicit geometry > case > inferred from the data) and measures it: a
+:class:`Measurement` for particles and continuum fields, an
+:class:`~drumflow.measure.image.ImageMeasurement` for images. Nothing here writes a file: the
+result folder (``metrics.json``, ``fields.nc``, ``figures/``) is written by
+:func:`drumflow.report.measurement.write_measurement`, composed by :func:`drumflow.api.measure`.
 """
 
 from __future__ import annotations
 
 import math
-import time as _time
-from dataclasses import dataclass, field
+import time
 from pathlib import Path
 from typing import Any, Optional
 
 import numpy as np
 
-from drumflow.measure.coarse_grain import CrossSectionFields, bulk_solid_fraction, coarse_grain
-from drumflow.core.frames import DrumFrames, DrumGeometry, ParticleFrames, infer_geometry, prepare_frames, solid_body_omega
-from drumflow.measure.layer import LayerResult, measure_layer
-from drumflow.measure.surface import SurfaceResult, measure_surface
-
-STANDARD_GRAVITY = 9.80665
-
-
-@dataclass
-class Measurement:
-    """Everything measured on one source."""
-
-    frames: DrumFrames
-    fields: CrossSectionFields
-    phi_bulk: float
-    omega_rad_s: float
-    omega_source: str
-    surface: Optional[SurfaceResult]
-    layer: Optional[LayerResult]
-    metrics: dict[str, Any]
-    extra: dict[str, Any] = field(default_factory=dict)
-
-
-def _groups(omega: float, R: float, case=None) -> dict:
-    """Fr = omega^2 R / g, psi_omega = omega / sqrt(g/R) (000) and, with a case (densities), the
-    modified Froude number Fr* of 001 eq 15 (:mod:`drumflow.core.numbers`)."""
-    from drumflow.core import numbers
-
-    g = case.operation.gravity_m_s2 if case is not None else STANDARD_GRAVITY
-    out = {"froude": float(numbers.froude_number(abs(omega), R, g)), "psi_omega": float(numbers.psi_omega(abs(omega), R, g))}
-    if case is not None and omega != 0:
-        out["froude_modified"] = float(numbers.froude_modified(abs(omega), R, case.material.particle_density_kg_m3,
-                                                               case.fluid.density_kg_m3, g))
-    return out
+from drumflow import __version__
+from drumflow.case import Case, load_case
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
+from drumflow.core.frames import DrumGeometry, ParticleFrames, infer_geometry, prepare_frames, solid_body_omega
+from drumflow.measure import mixing, regime, zones
+from drumflow.measure.coarse_grain import bulk_solid_fraction, coarse_grain
+from drumflow.measure.continuum import analyse_fields_measurement
+from drumflow.measure.image import ImageMeasurement, measure_images
+from drumflow.measure.layer import measure_layer
+from drumflow.measure.readers import read_source
+from drumflow.measure.readers.image import ImageSeries
+from drumflow.measure.result import Measurement, dimensionless_groups
+from drumflow.measure.surface import measure_surface
+from drumflow.models.analytic.pattern import LayerSection, three_zone_pattern
 
 
 def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: float | None = None,
                       kernel_width_m: float | None = None, tags: bool = True, case=None) -> Measurement:
     """Measure particle frames in ``geometry`` (module docstring of each analysis for definitions)."""
-    from drumflow.measure import mixing, regime, zones
-    from drumflow import __version__
-
     frames = prepare_frames(source.sorted_by_time(), geometry)
     omega_measured = solid_body_omega(frames)
     if geometry.omega_rad_s is not None:
@@ -72,7 +51,7 @@ def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: fl
     lay = measure_layer(fields, surf.chord, omega, phi_b) if surf is not None else None
     R = geometry.radius_m
     m: dict[str, Any] = {"drumflow_version": __version__, "model": "measured", "source_kind": source.source_kind}
-    m.update(_groups(omega, R, case))
+    m.update(dimensionless_groups(omega, R, case))
     m["omega_rad_s"] = omega
     m["omega_measured_rad_s"] = omega_measured
     m["omega_source"] = omega_source
@@ -149,8 +128,6 @@ def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
     analytic three-zone model and keep its pattern for the zones figure; the measured inputs go to
     ``metrics["pattern_inputs"]``, the analytic zone fractions to ``pattern_zone_mass_fractions``.
     Without a case, gamma = phi_b * 2500 kg/m3 * g and phi = 33 deg (000) are assumed (said so)."""
-    from drumflow.measure import zones
-
     m = meas.metrics
     alpha_l, sections = zones.pattern_inputs(meas, codes)
     inputs = {"lifting_angle_deg": math.degrees(alpha_l),
@@ -162,16 +139,11 @@ def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
         g = case.operation.gravity_m_s2
         inputs["assumed"] = []
     else:
-        g = STANDARD_GRAVITY
+        g = STANDARD_GRAVITY_M_S2
         gamma = meas.phi_bulk * DEFAULT_GRAIN_DENSITY * g
         phi = math.radians(DEFAULT_INTERNAL_FRICTION_DEG)
         inputs["assumed"] = [f"grain density {DEFAULT_GRAIN_DENSITY:g} kg/m3", f"internal friction {DEFAULT_INTERNAL_FRICTION_DEG:g} deg"]
     m["pattern_inputs"] = inputs
-    try:
-        from drumflow.models.analytic.pattern import LayerSection, three_zone_pattern
-    except Exception as exc:  # noqa: BLE001 - the analytic overlay is optional; measuring goes on
-        m["pattern_note"] = f"analytic pattern unavailable: {type(exc).__name__}: {exc}"
-        return
     if not sections or meas.omega_rad_s == 0:
         return
     try:
@@ -201,90 +173,58 @@ def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
     meas.extra["pattern"] = pat
 
 
-def resolve_geometry(source: ParticleFrames, geometry: DrumGeometry | None = None, case=None) -> DrumGeometry:
+def resolve_case(case: Case | str | Path | None) -> Optional[Case]:
+    """A :class:`~drumflow.case.Case` from a case or a case-file path; None stays None."""
+    if case is None or isinstance(case, Case):
+        return case
+    return load_case(case)
+
+
+def resolve_geometry(source: ParticleFrames, geometry: DrumGeometry | None = None, case: Case | None = None) -> DrumGeometry:
     """Explicit geometry, else the case's (axis z through the origin), else inferred from the data."""
     if geometry is not None:
         return geometry
     if case is not None:
-        from drumflow.api import resolve
-
-        return DrumGeometry.from_case(resolve(case))
+        return DrumGeometry.from_case(case)
     return infer_geometry(source)
 
 
-def measure(source, geometry: DrumGeometry | None = None, case=None, out: str | Path | None = None,
-            timestep_s: float | None = None, figures: bool = True, dpi: int = 120,
-            cell_m: float | None = None, kernel_width_m: float | None = None, image_circle=None) -> dict:
-    """Measure any source (a path or glob of a LAMMPS/LIGGGHTS dump, VTK .vtp/.vtu/.pvd, a drumflow
-    result folder, an end-view image, continuum fields (.nc or an xarray Dataset), or
-    :class:`ParticleFrames`; ``image_circle`` gives an image's drum circle instead of finding it)
-    and return ``metrics.json``'s
-    dict (SPEC.md keys, ``model = "measured"``, ``source_kind``). With ``out``: writes
-    ``out/metrics.json``, ``out/fields.nc`` and ``out/figures/*.png``."""
-    from drumflow.measure.readers import read_source
-    from drumflow.core.files import write_json, write_netcdf
+def _is_dataset(data) -> bool:
+    """Whether ``data`` is an xarray Dataset (continuum fields), without importing xarray for others."""
+    return type(data).__module__.startswith("xarray") and hasattr(data, "data_vars")
 
-    start = _time.perf_counter()
-    import xarray as xr
 
-    if isinstance(source, (ParticleFrames, xr.Dataset)):
+def analyse_source(source, geometry: DrumGeometry | None = None, case: Case | str | Path | None = None,
+                   timestep_s: float | None = None, cell_m: float | None = None,
+                   kernel_width_m: float | None = None, image_circle=None) -> Measurement | ImageMeasurement:
+    """Measure any source: a path or glob of a LAMMPS/LIGGGHTS dump, VTK .vtp/.vtu/.pvd, a drumflow
+    result folder, end-view images or continuum fields (.nc), or :class:`ParticleFrames` or an
+    xarray Dataset (``image_circle`` gives an image's drum circle instead of finding it). The
+    metrics (``metrics.json``'s keys, ``model = "measured"``, ``source_kind``) are ``.metrics``."""
+    start = time.perf_counter()
+    case = resolve_case(case)
+    if isinstance(source, ParticleFrames) or _is_dataset(source):
         data = source
     else:
-        radius_hint = None
-        if case is not None:
-            from drumflow.api import resolve
-
-            radius_hint = 0.5 * resolve(case).material.particle_diameter_m
+        radius_hint = 0.5 * case.material.particle_diameter_m if case is not None else None
         data = read_source(source, timestep_s=timestep_s, particle_radius_m=radius_hint)
-    from drumflow.measure.readers.image import ImageSeries
-    import xarray as xr
-
-    if isinstance(data, xr.Dataset):
-        from drumflow.measure.continuum import analyse_fields
-
+    if _is_dataset(data):
         if geometry is None and case is None:
             raise ValueError("continuum fields need the drum: give a case or --radius and --rpm")
-        resolved = None
-        if case is not None:
-            from drumflow.api import resolve
+        result = analyse_fields_measurement(data, geometry if geometry is not None else DrumGeometry.from_case(case), case)
+    elif isinstance(data, ImageSeries):
+        result = measure_images(data, geometry=geometry, case=case, circle=image_circle)
+    else:
+        result = analyse_particles(data, resolve_geometry(data, geometry, case), cell_m, kernel_width_m, case=case)
+    result.metrics["wall_time_s"] = time.perf_counter() - start
+    return result
 
-            resolved = resolve(case)
-        geom = geometry if geometry is not None else DrumGeometry.from_case(resolved)
-        metrics = analyse_fields(data, geom, resolved)
-        metrics["wall_time_s"] = _time.perf_counter() - start
-        if out is not None:
-            write_json(Path(out) / "metrics.json", metrics)
-        return metrics
-    if isinstance(data, ImageSeries):
-        from drumflow.measure.image import measure_images
 
-        resolved = None
-        if case is not None:
-            from drumflow.api import resolve
+def measure(source, geometry: DrumGeometry | None = None, case: Case | str | Path | None = None,
+            timestep_s: float | None = None, cell_m: float | None = None, kernel_width_m: float | None = None,
+            image_circle=None, figures: bool = False) -> dict:
+    """The metrics of :func:`analyse_source` (``figures`` is not used: figures are drawn by
+    :mod:`drumflow.report.measurement`)."""
+    return analyse_source(source, geometry, case, timestep_s, cell_m, kernel_width_m, image_circle).metrics
 
-            resolved = resolve(case)
-        metrics = measure_images(data, geometry=geometry, case=resolved, out=out, dpi=dpi if figures else None,
-                                 circle=image_circle)
-        metrics["wall_time_s"] = _time.perf_counter() - start
-        if out is not None:
-            write_json(Path(out) / "metrics.json", metrics)
-        return metrics
-    geom = resolve_geometry(data, geometry, case)
-    resolved_case = None
-    if case is not None:
-        from drumflow.api import resolve
 
-        resolved_case = resolve(case)
-    meas = analyse_particles(data, geom, cell_m, kernel_width_m, case=resolved_case)
-    meas.metrics["wall_time_s"] = _time.perf_counter() - start
-    if out is not None:
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        from drumflow.report.measurement import fields_dataset, write_figures
-
-        write_netcdf(out / "fields.nc", fields_dataset(meas))
-        if figures:
-            meas.metrics["figures"] = write_figures(meas, out / "figures", dpi)
-        meas.metrics["wall_time_s"] = _time.perf_counter() - start
-        write_json(out / "metrics.json", meas.metrics)
-    return meas.metrics

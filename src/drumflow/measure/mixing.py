@@ -1,6 +1,6 @@
 """Mixing of tagged particles (two species: the lowest type against all others).
 
-* Lacey index (Lacey 1954; REFERENCES.md): M = (s0^2 - s^2) / (s0^2 - sr^2), with P the overall
+* Lacey index (Lacey (1954), J. Appl. Chem. 4, 257): M = (s0^2 - s^2) / (s0^2 - sr^2), with P the overall
   fraction of species A, s0^2 = P (1 - P) (fully segregated), sr^2 = P (1 - P) / n (random mixture
   of samples of n particles; n the mean particles per sample), s^2 = sum_c n_c (P_c - P)^2 / sum_c n_c
   the sample-size-weighted variance over samples c. Samples are cubic cells of edge ``cell_m`` on a
@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
+from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from drumflow.measure.coarse_grain import axial_profiles
@@ -250,8 +251,6 @@ def striations(position: np.ndarray, is_a: np.ndarray, radius_m: float, particle
     cell positions (exact for a straight band of any orientation: a b x l rectangle has
     lambda_1 = l^2 / 12). Returns the count, the mean and
     median and smallest width [m] and the count of each colour."""
-    from scipy import ndimage
-
     d = particle_diameter_m
     slab = slab_half_m if slab_half_m is not None else 2.0 * d
     h = cell_m if cell_m is not None else 0.5 * d

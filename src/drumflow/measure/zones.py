@@ -17,9 +17,11 @@ Mass fractions weight each cell by its solid fraction (one material density).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy import ndimage
 
 from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION
 
@@ -71,8 +73,6 @@ def layer_base_points(meas, codes: np.ndarray) -> list[tuple[float, float, float
     """Base of the sliding layer on each station normal (000's O3: where the layer joins the
     quasi-solid body, its base moving up with the drum): the first point below the measured surface
     whose cell is zone I. Returns (s, x, y, h) per station, h the distance from the surface."""
-    from scipy import ndimage
-
     out = []
     f = meas.fields
     for st in meas.layer.stations:
@@ -96,8 +96,6 @@ def pattern_inputs(meas, codes: np.ndarray, n_sections: int = 2):
     side), at s = -L/2 .. +L/2 (two by default: the
     section through the centre normal sits where the pattern, which places its own surface CD from
     the fill, often finds no base point)."""
-    import math
-
     ch = meas.surface.chord
     xe = ch.x_ends[1] if ch.slope > 0 else ch.x_ends[0]
     ya = ch.intercept + ch.slope * xe

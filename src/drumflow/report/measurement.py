@@ -1,7 +1,8 @@
-"""What ``measure`` writes besides metrics.json: the fields as an xarray dataset (CF-style names and
-units) and the figures (surface and fitted angle over the data, velocity field, centre-normal
-profile, zones, mixing curves), all through the atomic writers of :mod:`drumflow.core.files` and
-:mod:`drumflow.report.figures`."""
+"""The result folder of a measurement (:func:`write_measurement`): ``metrics.json``, the fields as
+an xarray dataset in ``fields.nc`` (CF-style names and units) and the figures (surface and fitted
+angle over the data, velocity field, centre-normal profile, zones, mixing curves, linear density;
+for images the surface over the last image), all through the atomic writers of
+:mod:`drumflow.core.files` and :mod:`drumflow.report.figures`."""
 
 from __future__ import annotations
 
@@ -11,7 +12,46 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from drumflow.core.files import write_json, write_netcdf
+from drumflow.measure.image import ImageMeasurement
+from drumflow.measure.mixing import linear_density
+from drumflow.measure.result import Measurement
 from drumflow.report.figures import new_figure, save_figure
+
+
+def write_measurement(result: Measurement | ImageMeasurement, out, figures: bool = True, dpi: int = 120) -> dict:
+    """Write a measurement's result folder ``out`` and return its metrics (with ``figures``, the
+    stems drawn): particles give metrics.json, fields.nc and figures/; images metrics.json and
+    figures/image_surface.png; continuum fields (no particle frames) metrics.json."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    metrics = result.metrics
+    if isinstance(result, ImageMeasurement):
+        if figures:
+            draw_image_surface(result, out / "figures" / "image_surface.png", dpi)
+            metrics["figures"] = ["image_surface"]
+    elif result.frames is not None:
+        write_netcdf(out / "fields.nc", fields_dataset(result))
+        if figures:
+            metrics["figures"] = write_figures(result, out / "figures", dpi)
+    write_json(out / "metrics.json", metrics)
+    return metrics
+
+
+def draw_image_surface(result: ImageMeasurement, path: Path, dpi: int = 120) -> None:
+    """The last image with its drum circle and the last surface found, with its fitted angle."""
+    fig = new_figure(6, 6)
+    ax = fig.add_subplot()
+    ax.imshow(result.series.images[-1], cmap="gray")
+    c = result.circles[-1]
+    t = np.linspace(0, 2 * math.pi, 361)
+    ax.plot(c.cx + c.r * np.cos(t), c.cy + c.r * np.sin(t), color="tab:orange", lw=1)
+    s = [s for s in result.surfaces if s is not None][-1]
+    sc = c.r / result.radius_m
+    xs = s.x_m * (-1 if result.mirror else 1)
+    ax.plot(c.cx + xs * sc, c.cy - s.heights_m * sc, color="tab:blue", lw=1, label=f"surface, fit {s.angle_fit_deg:.2f} deg")
+    ax.legend(fontsize=7)
+    save_figure(fig, path, dpi)
 
 
 def fields_dataset(meas) -> xr.Dataset:
@@ -57,8 +97,6 @@ def fields_dataset(meas) -> xr.Dataset:
                                    "initial_interface_z_m": mix.interface_z})
         ds = ds.assign_coords(z_from_interface=("z", mix.axial_z - mix.interface_z,
                                                 {"units": "m", "long_name": "axial distance from the initial interface"}))
-    from drumflow.measure.mixing import linear_density
-
     zl, rho = linear_density(meas.frames)
     ds = ds.assign_coords(z_rho=("z_rho", zl, {"units": "m"}))
     ds["linear_density"] = (("time", "z_rho"), rho, {"units": "1", "long_name": "rho_L, particles per unit length / mean (003 Fig. 8)"})
@@ -169,8 +207,6 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
         ax.legend(fontsize=7)
         save_figure(fig, directory / "mixing.png", dpi)
         written.append("mixing")
-    from drumflow.measure.mixing import linear_density
-
     zl, rho = linear_density(meas.frames)
     fig = new_figure(5, 3.5)
     ax = fig.add_subplot()

@@ -1,5 +1,6 @@
 """Reader of end-view photographs of a drum (PNG / JPEG, via matplotlib.image / Pillow): one image
-or a glob of frames, as grey-level arrays in [0, 1] (row 0 at the top of the picture)."""
+or a glob of frames, as grey-level arrays in [0, 1] (row 0 at the top of the picture). A file
+named like an image that is none (text, random bytes, a cut-off file) is a one-line ValueError."""
 
 from __future__ import annotations
 
@@ -9,6 +10,9 @@ from pathlib import Path
 
 import numpy as np
 
+PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+JPEG_SIGNATURE = b"\xff\xd8\xff"
+
 
 @dataclass(frozen=True)
 class ImageSeries:
@@ -17,6 +21,11 @@ class ImageSeries:
     images: np.ndarray
     paths: tuple[str, ...]
     source_kind: str = "image"
+
+
+def is_image_signature(head: bytes) -> bool:
+    """Whether the first bytes of a file are a PNG or JPEG signature."""
+    return head.startswith(PNG_SIGNATURE) or head.startswith(JPEG_SIGNATURE)
 
 
 def to_grey(img: np.ndarray) -> np.ndarray:
@@ -29,18 +38,32 @@ def to_grey(img: np.ndarray) -> np.ndarray:
     return a
 
 
-def read_images(pattern) -> ImageSeries:
-    """Read one image or a glob of images (same size) as an :class:`ImageSeries`."""
+def read_image(path) -> np.ndarray:
+    """One PNG or JPEG file as a grey image; ValueError naming the file when it is not one."""
     import matplotlib.image as mpimg
 
+    path = Path(path)
+    if not path.is_file():
+        raise ValueError(f"image {str(path)!r} not found")
+    with open(path, "rb") as fh:
+        head = fh.read(8)
+    if not is_image_signature(head):
+        raise ValueError(f"{path}: not a PNG or JPEG image (its first bytes are no image signature)")
+    try:
+        img = mpimg.imread(path)
+    except Exception as exc:  # noqa: BLE001 - Pillow's and matplotlib's faults of a damaged file
+        raise ValueError(f"{path}: the image cannot be decoded ({type(exc).__name__}: {exc})") from None
+    if img.ndim not in (2, 3) or min(img.shape[:2]) < 8:
+        raise ValueError(f"{path}: image of shape {img.shape}: an end view needs at least 8 x 8 pixels")
+    return to_grey(img)
+
+
+def read_images(pattern) -> ImageSeries:
+    """Read one image or a glob of images (same size) as an :class:`ImageSeries`."""
     paths = sorted(globmod.glob(str(pattern))) if any(c in str(pattern) for c in "*?[") else [str(pattern)]
     if not paths:
         raise ValueError(f"no images match {str(pattern)!r}")
-    imgs = []
-    for p in paths:
-        if not Path(p).is_file():
-            raise ValueError(f"image {p!r} not found")
-        imgs.append(to_grey(mpimg.imread(p)))
+    imgs = [read_image(p) for p in paths]
     shapes = {i.shape for i in imgs}
     if len(shapes) > 1:
         raise ValueError(f"images {str(pattern)!r} differ in size {sorted(shapes)}: a series needs one size")

@@ -23,23 +23,29 @@ from __future__ import annotations
 
 import glob as globmod
 import gzip
+import io
 from pathlib import Path
 from typing import Optional
 
 import numpy as np
 
+from drumflow.core.files import atomic_path
 from drumflow.core.frames import Frame, ParticleFrames
 
 POSITION_SETS = (("x", "y", "z"), ("xu", "yu", "zu"), ("xs", "ys", "zs"), ("xsu", "ysu", "zsu"))
 
 
 def _open_text(path: Path) -> str:
+    """The text of a plain or gzip dump; ValueError naming the file when it is neither."""
     with open(path, "rb") as fh:
         magic = fh.read(2)
-    if magic == b"\x1f\x8b":
-        with gzip.open(path, "rt", encoding="utf-8") as fh:
-            return fh.read()
-    return path.read_text(encoding="utf-8")
+    try:
+        if magic == b"\x1f\x8b":
+            with gzip.open(path, "rt", encoding="utf-8") as fh:
+                return fh.read()
+        return path.read_text(encoding="utf-8")
+    except (OSError, EOFError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{path}: not a text (or gzip) dump file ({type(exc).__name__}: {exc})") from None
 
 
 def _parse_block(lines: list[str], start: int, path: Path, particle_radius_m: Optional[float]):
@@ -174,8 +180,6 @@ def read_lammps_dump(pattern, timestep_s: Optional[float] = None,
 def write_lammps_dump(path, frames: ParticleFrames, steps=None) -> Path:
     """Write frames as a LAMMPS ``dump custom`` text file (columns id type x y z vx vy vz radius
     [omegax omegay omegaz]) with ``ITEM: TIME`` lines; gzip when the name ends in ``.gz``. Atomic."""
-    from drumflow.core.files import atomic_path
-
     path = Path(path)
     chunks = []
     for k, f in enumerate(frames.frames):
@@ -192,8 +196,6 @@ def write_lammps_dump(path, frames: ParticleFrames, steps=None) -> Path:
                 + f"ITEM: ATOMS {names}\n")
         table = np.hstack(cols)
         fmt = ["%d", "%d"] + ["%.17g"] * (table.shape[1] - 2)
-        import io
-
         buf = io.StringIO()
         np.savetxt(buf, table, fmt=fmt)
         chunks.append(head + buf.getvalue())
