@@ -3,7 +3,7 @@
     python docs/make_pattern_figures.py
 
 Writes docs/figures/pattern_<n>_psi<psi>_kappa<kappa>.png, prints a table of zone mass fractions,
-layer thickness and mean layer velocity, and writes that table into docs/models.md
+layer thickness and mean layer velocity, and writes that table into docs/models/analytic-pattern.md
 between the markers ``<!-- pattern-table:start -->`` and ``<!-- pattern-table:end -->``.
 
 000 gives psi_omega, kappa, d/2R and phi = 33 deg for its five patterns but no drum radius, no
@@ -26,7 +26,7 @@ from drumflow.report.pattern_figure import draw_pattern
 
 HERE = Path(__file__).resolve().parent
 FIGURES = HERE / "figures"
-MODELS_DOC = HERE / "models.md"
+MODELS_DOC = HERE / "models" / "analytic-pattern.md"
 
 RADIUS_M = 0.2
 BULK_DENSITY_KG_M3 = 1500.0
