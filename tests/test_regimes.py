@@ -2,7 +2,7 @@
 
 Unless a test says otherwise it uses d/D = 0.01, the reference ratio at which the slumping/rolling
 overlap is Mellmann's unshifted 1e-4..1e-3, and a rough wall (mu_W = 1), so that the Froude bands
-alone decide. The expected bands are Mellmann (2001) Table 1 as REFERENCES.md gives them:
+alone decide. The expected bands are Mellmann (2001) Table 1 as attributed to it (unverified):
 slumping < 1e-3, rolling 1e-4..1e-2, cascading 1e-3..1e-1, cataracting 0.1..Fr_c.
 """
 

@@ -134,7 +134,7 @@ def _estimate(rpm, fluid=AIR, angle=None, fill=0.252):
 @pytest.mark.parametrize("fluid, angle", [(AIR, None), (WATER, None), (AIR, math.radians(30.0))])
 def test_bagnold_layer_carries_the_rolling_flux(fluid, angle):
     # Rebuild the profile from the mu(I) definitions by quadrature: p = phi rho_s g' cos(theta) (delta - z),
-    # du/dz = I sqrt(p/rho_s)/d, u(0) = 0; its flux must equal omega L^2 / 2 (REFERENCES.md kinematics).
+    # du/dz = I sqrt(p/rho_s)/d, u(0) = 0; its flux must equal omega L^2 / 2 (the solid-body mass balance).
     est = _estimate(10.0, fluid, angle)
     rho_s = GLASS.particle_density_kg_m3
     g_reduced = 9.81 * (rho_s - fluid.density_kg_m3) / rho_s

@@ -4,17 +4,23 @@ Every function is small and pure: it takes floats or numpy arrays (they broadcas
 returns a float or an array. Nonphysical input (a negative radius, a fluid denser than the grains
 where the group needs the opposite, ...) raises :class:`ValueError` naming the argument.
 
-Sources (``shared/seeds/``):
+Sources:
 
-* 000 -- Naumenko 2017: the relative rotation velocity psi_omega = omega / sqrt(g/R).
-* 001 -- Chen et al. 2024, Phys. Fluids 36, 103324: the modified Froude number Fr* (eq 15), the
-  Stokes number St (caption of Fig. 5), the drum Reynolds number Re (text below eq 16) and the pore
-  pressure number K (eq 16).
+* 000 -- Naumenko (2017), "Modeling a flow pattern of the granular fill in the cross section of a
+  rotating chamber", Eastern-European Journal of Enterprise Technologies: the relative rotation
+  velocity psi_omega = omega / sqrt(g/R) (sec. 5).
+* 001 -- Chen et al. (2024), "Effects of particle density and fluid properties on monodispersed
+  granular flows in a rotating drum", Phys. Fluids 36, 103324: the modified Froude number Fr*
+  (eq 15), the Stokes number St (caption of Fig. 5), the drum Reynolds number Re (text below eq 16)
+  and the pore pressure number K (eq 16).
+
+The default g of every function is :data:`STANDARD_GRAVITY_M_S2`; a case passes its own.
 
 Two definitions of "Froude number" are in use and drumflow keeps them apart:
 
-* drumflow's :func:`froude_number` is Fr = omega^2 R / g (SPEC.md; Mellmann 2001; the ratio of the
-  centrifugal to the gravitational acceleration at the wall). The regime bands are written in it.
+* drumflow's :func:`froude_number` is Fr = omega^2 R / g (Mellmann 2001, Powder Technol. 118, 251;
+  the ratio of the centrifugal to the gravitational acceleration at the wall). The regime bands are
+  written in it.
 * 001 (sec. I) writes Fr = sqrt(omega^2 R / g) -- the square root of drumflow's Fr, which is 000's
   psi_omega. 001's Fr* (eq 15) is built on that square-root form, so for a dry system
   Fr* -> sqrt(Fr) = psi_omega, and Fr*^2 is the buoyancy-corrected counterpart of drumflow's Fr.
@@ -26,7 +32,9 @@ import math
 
 import numpy as np
 
-#: Standard gravity used as the default g (m/s2).
+#: The default g (m/s2). NOT yet drumflow.core.constants.STANDARD_GRAVITY_M_S2 (9.80665): switching
+#: moves the 001 Table I refit (its Fr* use this default) and so the analytic angle of repose by
+#: -2.6e-5 relative; issue 18 leaves that change to a separate, recorded step.
 STANDARD_GRAVITY_M_S2 = 9.81
 
 _RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
@@ -89,7 +97,7 @@ def froude_number(omega_rad_s, radius_m, g=STANDARD_GRAVITY_M_S2):
     radius_m: inner drum radius R (m); g: gravitational acceleration (m/s2).
 
     Fr is the ratio of the centrifugal acceleration at the wall to gravity; Fr = 1 at the classical
-    critical speed of a point particle on the wall. This is SPEC.md's definition and the one the
+    critical speed of a point particle on the wall. This is drumflow's definition, the one the
     regime bands of Mellmann (2001) are written in. 001 (sec. I) calls sqrt(omega^2 R/g) "Fr";
     that is :func:`psi_omega` here.
     """

@@ -24,7 +24,7 @@ def _column(cases: Sequence[Case], getter) -> np.ndarray:
 
 
 def evaluate_batch(cases: Sequence[Case]) -> list[dict[str, Any]]:
-    """Analytic metrics of each case (SPEC.md keys the batch can give), in order."""
+    """Analytic metrics of each case (the result keys the batch can give), in order."""
     if not cases:
         return []
     radius = _column(cases, lambda c: c.drum.radius_m)

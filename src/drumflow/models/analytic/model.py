@@ -46,7 +46,7 @@ class AnalyticAnswers:
 
 
 def dimensionless_groups(case: Case) -> dict[str, float]:
-    """The groups of SPEC.md for a case (:func:`drumflow.core.numbers.dimensionless_groups`)."""
+    """The dimensionless groups of a case (:func:`drumflow.core.numbers.dimensionless_groups`)."""
     m, f, op = case.material, case.fluid, case.operation
     return numbers.dimensionless_groups(
         case.drum.radius_m,
@@ -171,7 +171,9 @@ def regime_summary(case: Case, answers: AnalyticAnswers | None = None) -> dict[s
 
 
 def analytic_metrics(answers: AnalyticAnswers) -> dict[str, Any]:
-    """SPEC.md metrics (and the analytic extras) of a set of answers."""
+    """The metrics of a set of answers: the common result keys the analytic model can give
+    (regime, Froude numbers, angle of repose, flowing depth, surface velocity, zone fractions) and
+    its extras (the pattern, the estimates used)."""
     metrics: dict[str, Any] = {}
     groups, regime = answers.groups, answers.regime
     metrics.update(

@@ -4,18 +4,18 @@ The classification follows the scheme of Mellmann (2001, Powder Technol. 118, 25
 transverse motion of solids in rotating cylinders -- forms of motion and transition behavior"):
 Froude-number bands for the forms of motion of a bed that is carried by the wall, a wall-friction
 criterion for slipping, and the transition to centrifuging. What could and could not be checked
-against the original is marked in each docstring and in docs/models.md. In short:
+against the original is marked in each docstring and in docs/models/analytic.md. In short:
 
-* The Froude bands (:data:`MELLMANN_FROUDE_BANDS`) are those REFERENCES.md attributes to Mellmann's
-  Table 1, marked there as unverified; of them only the rolling band 1e-4 < Fr < 1e-2 was read in a
-  citing source (Oba & Otsuki 2024, arXiv 2407.19466, citing Mellmann). The original paper could
+* The Froude bands (:data:`MELLMANN_FROUDE_BANDS`) are the ones attributed to Mellmann's Table 1
+  (slipping Fr < 1e-4, slumping 1e-5..1e-3, rolling 1e-4..1e-2, cascading 1e-3..1e-1, cataracting
+  0.1..1, centrifuging >= 1), unverified; of them only the rolling band 1e-4 < Fr < 1e-2 was read in
+  a citing source (Oba & Otsuki 2024, arXiv 2407.19466, citing Mellmann). The original paper could
   not be read from here.
 * Mellmann's own transition equations (slipping/slumping, slumping/rolling, cascading/cataracting)
   could not be read; drumflow uses, and names, these instead:
 
   - slipping: :func:`critical_wall_friction` -- a torque and vertical-force balance on the rigid bed
-    segment lifted to its avalanche angle (a derivation, "REFERENCES.md slipping balance", refined
-    here; not Mellmann's equation);
+    segment lifted to its avalanche angle (drumflow's derivation; not Mellmann's equation);
   - slumping/rolling: the band overlap, shifted with particle size by the similarity of Henein,
     Brimacombe & Watkinson (1983, Metall. Trans. B 14, 191: bed behaviour scales with
     Fr (D/d)^(1/2) and the fill -- read in the paper's abstract); the reference d/D at which the
@@ -47,8 +47,8 @@ from drumflow.case.materials import get_material
 REGIMES: tuple[str, ...] = ("slipping", "slumping", "rolling", "cascading", "cataracting", "centrifuging")
 REGIME_CODES: dict[str, int] = {name: code for code, name in enumerate(REGIMES)}
 
-#: Mellmann (2001) Table 1 Froude bands (lower, upper) as REFERENCES.md gives them (unverified,
-#: except rolling, cited by Oba & Otsuki 2024). drumflow reads slumping as extending down to Fr -> 0
+#: Mellmann (2001) Table 1 Froude bands (lower, upper) as attributed to it (unverified, except
+#: rolling, cited by Oba & Otsuki 2024). drumflow reads slumping as extending down to Fr -> 0
 #: for a bed that does not slip (a bed turned ever more slowly still avalanches intermittently), and
 #: replaces the fixed centrifuging edge Fr = 1 by the fill-dependent one of Juarez et al. (2011).
 MELLMANN_FROUDE_BANDS: dict[str, tuple[float, float]] = {
@@ -132,16 +132,15 @@ def _segment_factors_scalar(eps: float):
 def critical_wall_friction(fill, bed_friction_angle_rad=DEFAULT_BED_FRICTION_ANGLE_RAD, froude=0.0):
     """Critical wall-friction coefficient below which the bed slips on the wall: (low, mid, high).
 
-    Derivation (drumflow's; REFERENCES.md "slipping" refined; NOT Mellmann's own equation, which
-    could not be read). The bed at rest is a circular segment of half-angle eps (2 eps - sin 2 eps =
+    Derivation (drumflow's; NOT Mellmann's own equation, which could not be read). The bed at rest is a circular segment of half-angle eps (2 eps - sin 2 eps =
     2 pi fill). The wall lifts it as a rigid body; it avalanches once its surface reaches the
     avalanche angle theta (``bed_friction_angle_rad``, e.g. atan(mu_d) = theta_start of 001). It
     slips instead if, before that, the wall friction cannot hold it:
 
     * torque about the axis: wall normal forces point at the axis, so only friction balances the
       weight's lever: mu_W R sum(n) = W r_s sin theta, r_s/R = c = 2 sin^3 eps / (3 (eps - sin eps
-      cos eps)) the segment's centroid radius (REFERENCES.md stops here and takes sum(n) = W,
-      giving mu_W,c ~ c sin theta);
+      cos eps)) the segment's centroid radius (taking sum(n) = W here would give the first
+      estimate mu_W,c ~ c sin theta);
     * vertical force: the normal forces and the friction carry the weight and the vertical part of
       the centrifugal load W Fr c cos theta (radial, so torque-free). With a wall load of assumed
       shape, <cos phi> = k cos theta and <sin phi> = k sin theta over the wetted arc, so
@@ -339,7 +338,7 @@ def classify_regime(
         f"wall friction {wall_friction:.3g} {'<' if slips else '>='} mu_W,c = {mu_mid:.3g} "
         f"(estimates {mu_low:.3g}-{mu_high:.3g}) for the rigid bed segment lifted to "
         f"{math.degrees(angle):.1f} deg at fill {fill:.3g} [torque + vertical force balance, "
-        "drumflow derivation after REFERENCES.md; Mellmann's own criterion unverified]"
+        "drumflow's derivation; Mellmann's own criterion unverified]"
     )
     if slips:
         reasons.append("slipping: " + friction_text)
@@ -353,7 +352,7 @@ def classify_regime(
     band_text = (
         f"Fr = {froude:.4g} in Mellmann (2001) Table 1 band {band}"
         + (f" (overlap with {', '.join(sorted(band_candidates - {band}, key=_CODE.get))})" if band_transition else "")
-        + " [bands per REFERENCES.md, unverified except rolling 1e-4..1e-2 (Oba & Otsuki 2024); "
+        + " [bands as attributed to Mellmann, unverified except rolling 1e-4..1e-2 (Oba & Otsuki 2024); "
         "label boundary at the geometric midpoint of each overlap]"
     )
     reasons.append(band_text if not slips else "band if it did not slip: " + band_text)

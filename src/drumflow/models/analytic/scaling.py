@@ -1,6 +1,7 @@
 """Scaling-law estimates of the dynamic angle of repose and the flowing-layer depth.
 
-Sources (``shared/seeds/``): 001 -- Chen et al. 2024, Phys. Fluids 36, 103324.
+Source: 001 -- Chen et al. (2024), "Effects of particle density and fluid properties on
+monodispersed granular flows in a rotating drum", Phys. Fluids 36, 103324.
 
 * theta_ave = atan((mu_s + mu_d) / 2) (caption of Fig. 5), with mu_s = tan(theta_stop) and
   mu_d = tan(theta_start) of Table III (001 sec. II B; mu_d > mu_s).
@@ -28,7 +29,8 @@ from drumflow.core.numbers import STANDARD_GRAVITY_M_S2, froude_modified, rpm_to
 
 #: 001's drum: 75 mm inner radius (sec. II A), 30 mm long.
 CHEN2024_DRUM_RADIUS_M = 0.075
-#: 001's bulk fill degree (SPEC.md "Known traps": 195.77 g of glass at packing 0.618 fill 25.2 %).
+#: 001's bulk fill degree, its "solid fraction (~0.252)" (sec. III B): 195.77 g of glass beads
+#: (2363 kg/m3) at the initial packing fraction 0.618 (sec. II A) fill 25.3 % of the 75 mm x 30 mm drum.
 CHEN2024_FILL = 0.252
 
 # Newton steps for the segment half-angle; 4 already reach 2e-15 over the whole fill range (checked
@@ -96,7 +98,7 @@ def theta_ave_rad(mu_s, mu_d):
     """theta_ave = atan((mu_s + mu_d) / 2) (rad), 001 caption of Fig. 5.
 
     mu_s = tan(theta_stop), mu_d = tan(theta_start) (001 sec. II B, Table III). Needs
-    0 <= mu_s <= mu_d (SPEC.md "Known traps": mu_d > mu_s).
+    0 <= mu_s <= mu_d (001 sec. II B: mu_d = tan(theta_start) > mu_s = tan(theta_stop)).
     """
     mu_s_arr = np.asarray(mu_s, dtype=float)
     mu_d_arr = np.asarray(mu_d, dtype=float)
@@ -271,7 +273,7 @@ def table_i_fit() -> AngleScalingFit:
     """The 001 Fig. 5(a) collapse refitted on 001 Table I: all 18 angles, dry and submerged together.
 
     x = Fr* (eq 15) with drumflow's library densities (air 1.19, water 997.8 kg/m3), y = theta_m /
-    theta_ave with 001 Table III's mu_s, mu_d. The numbers are in docs/models.md.
+    theta_ave with 001 Table III's mu_s, mu_d. The numbers are in docs/models/analytic.md.
     """
     rows = CHEN2024_TABLE_I
     return fit_angle_scaling(
@@ -379,7 +381,7 @@ def flowing_layer_estimate(
 
     What it is: a mass balance at the mid-chord plus a uniform mu(I) layer.
 
-    1. Kinematics (REFERENCES.md): below the layer the bed turns as a solid body, so the flux
+    1. Kinematics (mass balance): below the layer the bed turns as a solid body, so the flux
        through the mid-chord is q = |omega| L^2 / 2 per unit drum length, L the half-chord
        (:func:`half_chord_m`). This is the thin-layer form: it neglects delta against L and the
        motion of the layer's base.
