@@ -138,8 +138,11 @@ def read_vtk_arrays(path) -> tuple[np.ndarray, dict[str, np.ndarray], dict[str, 
     path = Path(path)
     if not path.is_file():
         raise ValueError(f"VTK file {str(path)!r} not found")
+    raw = path.read_bytes()
+    if not raw.strip():
+        raise ValueError(f"{path}: empty file: a VTK XML particle file (.vtp, .vtu) was expected")
     try:
-        grid = as_unstructured_grid(path.read_bytes())
+        grid = as_unstructured_grid(raw)
     except ValueError as exc:
         raise ValueError(f"{path}: {exc}") from None
     fd, tmp = tempfile.mkstemp(suffix=".vtu")
