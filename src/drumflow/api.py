@@ -14,8 +14,13 @@ from typing import Any
 
 from drumflow import __version__
 from drumflow.case import Case, load_case
-from drumflow.core.files import RunLog, atomic_write_text, write_json, write_netcdf
-from drumflow.core.registry import load_model
+from drumflow.core.files import RunLog, atomic_write_text, clean_stale_temporaries, write_json, write_netcdf
+from drumflow.core.frames import DrumGeometry, ParticleFrames
+from drumflow.measure.measure import analyse_particles
+from drumflow.measure.measure import measure as measure_source
+from drumflow.report.html import render_report
+from drumflow.report.model_figures import draw as draw_figure
+from drumflow.run.driver import run_model
 
 
 @dataclass(frozen=True)
@@ -37,59 +42,46 @@ def resolve(case: Case | str | Path | None) -> Case:
     return load_case(case)
 
 
-def run(case: Case | str | Path | None = None, out: str | Path | None = None) -> RunOutput:
-    """Run a case on its model and write the result folder (SPEC.md "Result folder").
+def run(case: Case | str | Path | None = None, out: str | Path | None = None, resume: bool | None = None) -> RunOutput:
+    """Run a case on its model and write the result folder.
 
     Args:
         case: a :class:`Case`, a path to a case TOML, or ``None`` for the built-in default case.
         out: the result folder; default ``case.output.directory``.
+        resume: continue from the folder's checkpoint (stepping models); ``None`` keeps the case's
+            own ``resume`` setting. Without a checkpoint the run stops with one line.
 
     Every file is written atomically; ``log.txt`` is written also when the model fails.
+    ``metrics.json`` is written only by a run that reached its end.
     """
-    case = resolve(case)
-    directory = Path(out if out is not None else case.output.directory)
-    if out is not None:  # the resolved case records where it was written
-        case = case.model_copy(update={"output": case.output.model_copy(update={"directory": str(directory)})})
+    case = _with_run_options(resolve(case), out, resume)
+    directory = Path(case.output.directory)
     directory.mkdir(parents=True, exist_ok=True)
+    clean_stale_temporaries(directory)
     log = RunLog()
     log.info(f"drumflow {__version__}: model {case.model.kind!r}, result folder {directory}")
     atomic_write_text(directory / "case.toml", case.to_toml())
     start = time.perf_counter()
     try:
-        runner = load_model(case.model.kind)
-        result = runner(case, log)
+        if directory.joinpath("metrics.json").exists():  # a finished run's metrics, about to be replaced
+            directory.joinpath("metrics.json").unlink()
+        result = run_model(case, log)
         wall_time_s = time.perf_counter() - start
         metrics = {"drumflow_version": __version__, "model": case.model.kind}
         metrics.update(result.metrics)
-        if result.measurable is not None:
-            from drumflow.measure.measure import measure as measure_source
-
-            measured = measure_source(result.measurable, case=case, figures=False)
-            for key, value in measured.items():
-                if key not in metrics and key not in ("model", "drumflow_version", "wall_time_s"):
-                    metrics[key] = value
-            log.info("measured the model output with drumflow.measure")
+        measurement = _measure_result(result, case, metrics, log)
         metrics["wall_time_s"] = wall_time_s
         log.info(f"model finished in {wall_time_s:.3f} s")
-
         if result.fields is not None:
             write_netcdf(directory / "fields.nc", result.fields)
             log.info("wrote fields.nc")
-        written_figures: list[str] = []
+        written_figures, captions = _draw_figures(case, result, measurement, directory)
         if case.output.figures:
-            for stem, make in result.figures.items():
-                make(directory / "figures" / f"{stem}.png", case.output.dpi)
-                written_figures.append(stem)
             log.info(f"wrote figures: {', '.join(written_figures) or 'none'}")
         write_json(directory / "metrics.json", metrics)
         log.info("wrote metrics.json")
-
-        from drumflow.report.html import render_report
-
-        atomic_write_text(
-            directory / "report.html",
-            render_report(case, metrics, written_figures, result.captions, log.text()),
-        )
+        atomic_write_text(directory / "report.html",
+                          render_report(case, metrics, written_figures, captions, log.text()))
         log.info("wrote report.html")
     except BaseException as exc:
         log.info(f"FAILED: {type(exc).__name__}: {exc}")
@@ -99,13 +91,72 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None) ->
     return RunOutput(directory=directory, metrics=metrics)
 
 
-def measure(source, out: str | Path | None = None, case: Case | str | Path | None = None, **options) -> dict[str, Any]:
-    """Metrics (and with ``out`` fields and figures) of any source: a drumflow result folder, a
-    LIGGGHTS/LAMMPS dump, VTK files, continuum fields or an end-view photograph
-    (:func:`drumflow.measure.measure.measure`; ``drumflow measure`` is the same call)."""
-    from drumflow.measure.measure import measure as measure_source
+def _with_run_options(case: Case, out, resume) -> Case:
+    """The case with the result folder ``out`` and the stepping model's ``resume`` set, when given."""
+    if out is not None:  # the resolved case records where it was written
+        case = case.model_copy(update={"output": case.output.model_copy(update={"directory": str(out)})})
+    if resume is not None:
+        kind = case.model.kind
+        settings = getattr(case.model, kind, None)
+        if settings is not None and hasattr(settings, "resume"):
+            case = case.model_copy(update={"model": case.model.model_copy(
+                update={kind: settings.model_copy(update={"resume": bool(resume)})})})
+    return case
 
-    return measure_source(source, case=None if case is None else resolve(case), out=out, **options)
+
+def _measure_result(result, case: Case, metrics: dict, log):
+    """Add the measurement layer's metrics of the model output to ``metrics`` (the keys the model
+    did not give, or its ``measured_keys``); returns the measurement (particle frames) or None."""
+    if result.measurable is None:
+        return None
+    measurement = None
+    if isinstance(result.measurable, ParticleFrames):
+        try:
+            measurement = analyse_particles(result.measurable, DrumGeometry.from_case(case), case=case)
+        except Exception as exc:  # the measurement is optional for the model; say why it is absent
+            log.info(f"{case.model.kind}: measurement of the snapshots failed ({type(exc).__name__}: {exc}); "
+                     "metrics from drumflow.measure left out")
+            return None
+        measured = measurement.metrics
+    else:
+        measured = measure_source(result.measurable, case=case, figures=False)
+    keys = result.measured_keys
+    for key, value in measured.items():
+        if keys is not None and key not in keys:
+            continue
+        if key not in metrics and key not in ("model", "drumflow_version", "wall_time_s"):
+            metrics[key] = value
+    log.info("measured the model output with drumflow.measure")
+    return measurement
+
+
+def _draw_figures(case: Case, result, measurement, directory: Path) -> tuple[list[str], dict[str, str]]:
+    """Draw the figures the model asked for (when ``output.figures``); (stems written, captions)."""
+    captions = dict(result.captions)
+    written: list[str] = []
+    if not case.output.figures:
+        return written, captions
+    for stem, request in result.figures.items():
+        caption = draw_figure(request, directory / "figures" / f"{stem}.png", case.output.dpi, measurement)
+        if caption is not None:
+            captions[stem] = caption
+        written.append(stem)
+    return written, captions
+
+
+def measure(source, out: str | Path | None = None, case: Case | str | Path | None = None, figures: bool = True,
+            dpi: int = 120, **options) -> dict[str, Any]:
+    """Metrics of any source: a drumflow result folder, a LIGGGHTS/LAMMPS dump, VTK files, continuum
+    fields or end-view photographs; with ``out``, its result folder too (metrics.json, fields.nc,
+    and with ``figures`` figures/*.png). ``options`` go to :func:`drumflow.measure.measure.analyse_source`
+    (geometry, timestep_s, cell_m, kernel_width_m, image_circle); ``drumflow measure`` is the same call."""
+    from drumflow.measure.measure import analyse_source
+    from drumflow.report.measurement import write_measurement
+
+    result = analyse_source(source, case=None if case is None else resolve(case), **options)
+    if out is not None:
+        write_measurement(result, out, figures=figures, dpi=dpi)
+    return result.metrics
 
 
 def regime(case: Case | str | Path | None = None, out: str | Path | None = None) -> dict[str, Any]:

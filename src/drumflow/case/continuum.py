@@ -313,12 +313,6 @@ class ContinuumSettings(BaseModel):
             )
         return value
 
-    @property
-    def solid_pressure_coupling(self) -> str:
-        """Read-only alias of ``numerics.solid_pressure_coupling`` for the runner's guard hint while it
-        moves to the run loop; not a case key (remove once nothing reads it)."""
-        return self.numerics.solid_pressure_coupling
-
     @model_validator(mode="after")
     def _check(self) -> "ContinuumSettings":
         if self.frictional is None:

@@ -12,20 +12,23 @@ A model runner has the signature ``run(case: Case, log: RunLog) -> ModelResult``
 from __future__ import annotations
 
 import importlib
-from typing import Callable
+from typing import Any
 
-#: model kind -> (implementation, one-line description)
-MODELS: dict[str, tuple[str, str]] = {
+#: model kind -> (implementation, result function or None, one-line description). The analytic
+#: model's implementation is a function ``run(case, log) -> ModelResult``; a stepping model's is a
+#: class of the :class:`drumflow.run.simulation.SteppingModel` protocol, run by the one loop of
+#: :mod:`drumflow.run.driver`, whose result function assembles its result from the snapshots.
+MODELS: dict[str, tuple[str, str | None, str]] = {
     "analytic": (
-        "drumflow.models.analytic.model:run_analytic",
+        "drumflow.models.analytic.model:run_analytic", None,
         "instant: dimensionless groups, regime (Mellmann 2001), 001 scalings, three-zone pattern (000)",
     ),
     "continuum": (
-        "drumflow.models.continuum.model:run_continuum",
+        "drumflow.models.continuum.model:ContinuumModel", "drumflow.models.continuum.result:continuum_result",
         "2D Euler-Euler two-fluid cross-section (001, 002, 004): mu(I) closures, fields and surface angle",
     ),
     "dem": (
-        "drumflow.models.dem.model:run_dem",
+        "drumflow.models.dem.model:DemModel", "drumflow.models.dem.result:dem_result",
         "3D spheres in a rotating, optionally rocking drum (003): Hertz-Mindlin or linear contacts",
     ),
 }
@@ -36,11 +39,15 @@ def model_kinds() -> tuple[str, ...]:
     return tuple(MODELS)
 
 
-def load_model(kind: str) -> Callable:
-    """The runner of model ``kind``, imported on first use."""
+def _resolve(target: str) -> Any:
+    module_name, name = target.split(":")
+    return getattr(importlib.import_module(module_name), name)
+
+
+def load_model(kind: str) -> tuple[Any, Any]:
+    """(implementation, result function or None) of model ``kind``, imported on first use."""
     try:
-        target, _ = MODELS[kind]
+        target, result, _ = MODELS[kind]
     except KeyError:
         raise KeyError(f"unknown model kind {kind!r}; available: {', '.join(MODELS)}") from None
-    module_name, function_name = target.split(":")
-    return getattr(importlib.import_module(module_name), function_name)
+    return _resolve(target), (None if result is None else _resolve(result))

@@ -14,6 +14,15 @@ from typing import Any, Callable
 FigureMaker = Callable[[Path, int], None]
 
 
+@dataclass(frozen=True)
+class FigureRequest:
+    """A figure a model asks for: ``kind`` names the drawing in :mod:`drumflow.report.model_figures`
+    (a model never draws or writes files itself), ``data`` its keyword arguments."""
+
+    kind: str
+    data: dict
+
+
 @dataclass
 class ModelResult:
     """The output of one model run.
@@ -22,18 +31,21 @@ class ModelResult:
         metrics: SPEC.md metrics the model can give (SI, angles in degrees); absent keys mean the
             model cannot give them -- never ``None`` or NaN.
         fields: an ``xarray.Dataset`` with CF-style names and units, or ``None``.
-        figures: file stem (``"pattern"``) -> maker writing ``figures/<stem>.png``.
+        figures: file stem (``"pattern"``) -> :class:`FigureRequest` drawn by the report layer into
+            ``figures/<stem>.png``.
         captions: file stem -> one sentence for the report.
         measurable: what the shared measurement layer should measure (particle frames, a fields
             dataset, a path), or ``None``; :func:`drumflow.api.run` adds the measured metrics the
             model did not give itself, so every model is measured on the same definitions.
+        measured_keys: the measured keys to add (None: every key the model did not give).
     """
 
     metrics: dict[str, Any]
     fields: Any = None
-    figures: dict[str, FigureMaker] = field(default_factory=dict)
+    figures: dict[str, FigureRequest] = field(default_factory=dict)
     captions: dict[str, str] = field(default_factory=dict)
     measurable: Any = None
+    measured_keys: tuple[str, ...] | None = None
 
 
 class RunStopped(RuntimeError):

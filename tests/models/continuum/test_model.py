@@ -19,6 +19,8 @@ from drumflow.case import CaseError, build_case
 from drumflow.models.continuum import model as cm
 from drumflow.case.continuum import ContinuumSettings
 from drumflow.models.continuum.solver import ContinuumSolver
+from drumflow.run.checkpoint import read_checkpoint, write_checkpoint
+from drumflow.run.steady import steady_window_start
 
 STABLE = {"cell_size_over_radius": 0.125, "pressure_model": "eq11", "e_r_pa": 0.05, "duration_s": 0.2,
           "output_interval_s": 0.05, "checkpoint_interval_s": 0.05, "progress": False}
@@ -86,8 +88,12 @@ def _checkpoint(path):
 
 
 def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkeypatch):
-    """Ctrl-C in the middle of the run writes a checkpoint and re-raises; a resumed run ends
-    bit-identical to the uninterrupted one (solver state, monitors and fields)."""
+    """Ctrl-C in the middle of a step: the loop finishes the step, writes the checkpoint of that
+    instant and stops; a resumed run ends bit-identical to the uninterrupted one (solver state,
+    monitors and fields)."""
+    import os
+    import signal
+
     import xarray as xr
 
     case = _case(tmp_path, "broken")
@@ -98,7 +104,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
     def interrupting(self, dt=None, **kw):
         calls["n"] += 1
         if calls["n"] == halfway:
-            raise KeyboardInterrupt
+            os.kill(os.getpid(), signal.SIGINT)  # arrives while the step runs
         return original(self, dt, **kw)
 
     monkeypatch.setattr(ContinuumSolver, "step", interrupting)
@@ -106,8 +112,8 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
         api.run(case)
     monkeypatch.setattr(ContinuumSolver, "step", original)
     arrays, meta = _checkpoint(tmp_path / "broken" / "checkpoints" / "checkpoint.npz")
-    assert int(arrays["steps"]) == halfway - 1 and 0.05 < float(arrays["time"]) < 0.2
-    assert "interrupted" in (tmp_path / "broken" / "log.txt").read_text()
+    assert int(arrays["steps"]) == halfway and 0.05 < float(arrays["time"]) < 0.2
+    assert "SIGINT at t =" in (tmp_path / "broken" / "log.txt").read_text()
 
     from drumflow.cli import with_resume   # what `drumflow run --resume` does
 
@@ -137,12 +143,12 @@ def test_a_checkpoint_without_the_relaxed_shear_rate_resumes_with_the_shear_rate
     arrays["shear_rate"] = np.full_like(arrays["phi"], 3.0)
     arrays["shear_rate_pressure"] = np.full_like(arrays["phi"], 2.0)
     written = tmp_path / "written.npz"
-    np.savez(written, meta=cm._meta_array(meta), **arrays)
-    cm.read_checkpoint(written, setup.solver)
+    write_checkpoint(written, arrays, meta)
+    cm.restore_state(setup.solver, read_checkpoint(written)[0], str(written))
     assert np.all(setup.solver.state.shear_rate_pressure == 2.0)
     old = tmp_path / "old.npz"
-    np.savez(old, meta=cm._meta_array(meta), **{k: v for k, v in arrays.items() if k != "shear_rate_pressure"})
-    cm.read_checkpoint(old, setup.solver)
+    write_checkpoint(old, {k: v for k, v in arrays.items() if k != "shear_rate_pressure"}, meta)
+    cm.restore_state(setup.solver, read_checkpoint(old)[0], str(old))
     assert np.all(setup.solver.state.shear_rate_pressure == 3.0)
 
 
@@ -291,10 +297,10 @@ def test_fill_height_and_steady_window():
     t = np.arange(0, 3.01, 0.1)
     ang = 30 * (1 - np.exp(-t / 0.3))
     ke = 1 - np.exp(-t / 0.3)
-    assert cm.steady_window_start(t[:8], ang[:8], ke[:8], 1.0, 0.5, 0.05) is None   # still rising
-    start = cm.steady_window_start(t, ang, ke, 1.0, 0.5, 0.05)
+    assert steady_window_start(t[:8], ang[:8], ke[:8], 1.0, 0.5, 0.05) is None   # still rising
+    start = steady_window_start(t, ang, ke, 1.0, 0.5, 0.05)
     assert start == pytest.approx(2.0)
-    assert cm.steady_window_start(t, np.full_like(t, np.nan), ke, 1.0, 0.5, 0.05) is None
+    assert steady_window_start(t, np.full_like(t, np.nan), ke, 1.0, 0.5, 0.05) is None
 
 
 def test_stop_at_steady_state(tmp_path):

@@ -3,15 +3,24 @@
 from __future__ import annotations
 
 import math
+import os
+import signal
 
 import numpy as np
 import pytest
 
 from drumflow.case import build_case
 from drumflow.models.dem.fill import FillError, particle_diameters, place_in_lower_drum
-from drumflow.models.dem.model import DemRunError, load_snapshots, run_dem
+from drumflow.models.dem.model import DemRunError
+from drumflow.run.driver import run_model
+from drumflow.run.snapshots import load_particle_snapshots as load_snapshots
 from drumflow.case.dem import DemSettings, SizeDistribution
 from drumflow.core.files import RunLog
+
+
+def run_dem(case, log, settings):
+    """The DEM model on ``case`` with ``settings``, through the run loop."""
+    return run_model(case, log, settings, kind="dem")
 
 R, L, D = 0.025, 0.012, 0.003
 
@@ -148,8 +157,8 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_continues_the_trajectory(tmp_path
         original(self, nsteps)
         if self.time > 0.03:  # after the fill: Ctrl-C in the time loop
             calls["n"] += 1
-            if calls["n"] == 2:
-                raise KeyboardInterrupt
+            if calls["n"] == 2:  # Ctrl-C while the compiled stepper runs: the loop stops after the chunk
+                os.kill(os.getpid(), signal.SIGINT)
 
     monkeypatch.setattr(engine_module.Engine, "advance", interrupted)
     with pytest.raises(KeyboardInterrupt):

@@ -8,15 +8,42 @@ uniform-packing, no-slip limit both equal phi_b omega L^2 / 2."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 from drumflow.case import build_case
-from drumflow.models.dem.kinematics import centre_line_flux, measure_result_folder
-from drumflow.models.dem.model import run_dem
 from drumflow.case.dem import DemSettings
 from drumflow.core.files import RunLog
+from drumflow.core.frames import DrumGeometry, ParticleFrames
+from drumflow.measure.measure import analyse_particles
+from drumflow.models.dem.kinematics import CentreLineFlux, centre_line_flux
+from drumflow.run.driver import run_model
+from drumflow.run.snapshots import load_particle_snapshots
+
+
+def run_dem(case, log, settings):
+    """The DEM model on ``case`` with ``settings``, through the run loop."""
+    return run_model(case, log, settings, kind="dem")
+
+
+def measure_result_folder(directory, radius_m: float, omega_rad_s: float, length_m: float,
+                          t_from: float = 0.0, **kw) -> CentreLineFlux:
+    """:func:`centre_line_flux` of the snapshots of a DEM result folder with time >= ``t_from``, the
+    surface line from :mod:`drumflow.measure` on the same snapshots."""
+    frames = load_particle_snapshots(Path(directory) / "particles")
+    keep = tuple(f for f in frames.frames if f.time >= t_from)
+    meas = analyse_particles(ParticleFrames(keep, source_kind="drumflow"),
+                             DrumGeometry(radius_m=radius_m, length_m=length_m, omega_rad_s=omega_rad_s), tags=False)
+    if meas.surface is None:
+        raise ValueError("no free surface measured in the snapshots")
+    snaps = []
+    for p in sorted((Path(directory) / "particles").glob("snapshot_*.npz")):
+        with np.load(p) as z:
+            if float(z["time"]) >= t_from:
+                snaps.append((np.array(z["position"]), np.array(z["velocity"]), np.array(z["radius"])))
+    return centre_line_flux(snaps, meas.surface.chord, radius_m, omega_rad_s, length_m, **kw)
 
 
 class _Chord:

@@ -8,9 +8,8 @@ import math
 import pytest
 
 from drumflow.case import build_case
-from drumflow.models.dem.model import run_dem
+from drumflow import api
 from drumflow.case.dem import DemSettings
-from drumflow.core.files import RunLog
 
 pytestmark = pytest.mark.slow
 
@@ -33,7 +32,7 @@ def rolling_bed(tmp_path, g=9.80665, rpm=RPM):
     duration = REVOLUTIONS * 60.0 / rpm  # the same number of revolutions for both gravities
     s = DemSettings(duration_s=duration, snapshot_interval_s=0.05, checkpoint_interval_s=duration, settle_max_time_s=0.5,
                     settle_kinetic_energy_ratio=1e-3, progress=False)
-    return run_dem(case, RunLog(), s).metrics
+    return api.run(case.model_copy(update={"model": case.model.model_copy(update={"kind": "dem", "dem": s})})).metrics
 
 
 def test_froude_similarity(tmp_path):

@@ -1,14 +1,10 @@
-"""The ``dem`` model runner: ``run_dem(case, log) -> ModelResult``.
+"""The ``dem`` model as a stepping model of :class:`drumflow.run.simulation.Simulation`.
 
 Steps: settings (``case.model.dem`` when the schema has it, else :class:`DemSettings` defaults) ->
-contact parameters and time step -> fill, settle, tag (or resume from the last checkpoint) -> the
-time loop with snapshots, checkpoints, a guard and a progress bar -> metrics from the snapshots.
-
-Files, under the result folder (``case.output.directory``):
-``particles/snapshot_NNNNNN.npz`` (compressed; position, velocity, angular_velocity, radius, tag,
-ids, time; rows in id order), ``particles/particles_NNNNNN.vtp`` + ``particles/particles.pvd`` (via
-:mod:`drumflow.run.vtk`), ``checkpoints/checkpoint.npz`` (everything needed to continue
-bit-identically), all written atomically.
+contact parameters and time step -> fill, settle, tag (or the state of the last checkpoint) -> the
+run loop advances whole steps in chunks, with the guard after each chunk -> the result from the
+snapshots (:mod:`drumflow.models.dem.result`). The run layer writes the snapshots
+(``particles/``) and checkpoints; this module writes no file.
 
 Wall material (the one mixing rule): the walls are made of the particle material -- same E and nu,
 restitution = material.restitution_coefficient, rolling friction = material.rolling_friction --
@@ -18,16 +14,12 @@ always ``material.wall_friction``.
 
 from __future__ import annotations
 
-import json
 import math
-import time
 from dataclasses import dataclass
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from drumflow.run.progress import simulated_time_progress
 from drumflow.core.result import ModelResult, RunStopped
 from drumflow.models.dem.contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from drumflow.models.dem.contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
@@ -162,65 +154,6 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     return eng, setup, {"settled": settled, "settle_time_s": t_settle}
 
 
-# ---------------------------------------------------------------------- output
-def _snapshot_arrays(eng: Engine) -> dict[str, np.ndarray]:
-    st = eng.state
-    order = np.argsort(st.ids, kind="stable")
-    return dict(time=np.array(eng.time), ids=st.ids[order], position=st.position[order],
-                velocity=st.velocity[order], angular_velocity=st.angular_velocity[order],
-                radius=st.radius[order], tag=st.tag[order])
-
-
-def write_snapshot(directory: Path, index: int, eng: Engine, vtk_entries: list | None) -> Path:
-    from drumflow.core.files import atomic_path
-
-    arrays = _snapshot_arrays(eng)
-    path = directory / f"snapshot_{index:06d}.npz"
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
-    if vtk_entries is not None:
-        from drumflow.core.frames import make_frame
-        from drumflow.io import vtk
-
-        frame = make_frame(float(arrays["time"]), arrays["ids"] + 1, arrays["position"], arrays["velocity"],
-                           arrays["radius"], arrays["tag"].astype(np.int64) + 1, arrays["angular_velocity"])
-        name = f"particles_{index:06d}.vtp"
-        vtk.write_vtp(directory / name, frame)
-        vtk_entries[:] = [e for e in vtk_entries if e[1] != name] + [(frame.time, name)]
-        vtk.write_pvd(directory / "particles.pvd", sorted(vtk_entries))
-    return path
-
-
-def write_checkpoint(path: Path, eng: Engine, extra: dict) -> None:
-    from drumflow.core.files import atomic_path
-
-    data = eng.checkpoint_arrays()
-    data["meta"] = np.frombuffer(json.dumps(extra).encode(), dtype=np.uint8)
-    with atomic_path(path) as tmp:
-        with open(tmp, "wb") as fh:
-            np.savez(fh, **data)
-
-
-def read_checkpoint(path: Path, config: EngineConfig) -> tuple[Engine, dict]:
-    with np.load(path) as data:
-        arrays = {k: data[k] for k in data.files}
-    meta = json.loads(bytes(arrays.pop("meta")).decode())
-    return Engine.from_checkpoint(config, arrays), meta
-
-
-def load_snapshots(directory: Path):
-    """The snapshots of a result folder as :class:`drumflow.core.frames.ParticleFrames`."""
-    from drumflow.core.frames import ParticleFrames, make_frame
-
-    frames = []
-    for p in sorted(Path(directory).glob("snapshot_*.npz")):
-        with np.load(p) as z:
-            frames.append(make_frame(float(z["time"]), z["ids"] + 1, z["position"], z["velocity"], z["radius"],
-                                     z["tag"].astype(np.int64) + 1, z["angular_velocity"]))
-    return ParticleFrames(tuple(frames), source_kind="drumflow")
-
-
 # ---------------------------------------------------------------------- guard
 def _hint(setup: Setup) -> str:
     return (f"the time step ({setup.time_step_s:.3g} s = {setup.time_step_s / setup.reference_time_s:.2f} of the "
@@ -243,157 +176,107 @@ def guard(eng: Engine, setup: Setup, case, ke_bound: float) -> str | None:
     return None
 
 
-# ---------------------------------------------------------------------- runner
-def run_dem(case, log, settings: DemSettings | None = None) -> ModelResult:
-    """Run the DEM model on a case (module docstring)."""
-    s = settings if settings is not None else settings_of(case)
-    if s.threads is not None:
-        import numba
+# ---------------------------------------------------------------------- the stepping model
+def snapshot_arrays(eng: Engine) -> dict[str, np.ndarray]:
+    """The particle snapshot of the engine's state, rows in id order."""
+    st = eng.state
+    order = np.argsort(st.ids, kind="stable")
+    return dict(time=np.array(eng.time), ids=st.ids[order], position=st.position[order],
+                velocity=st.velocity[order], angular_velocity=st.angular_velocity[order],
+                radius=st.radius[order], tag=st.tag[order])
 
-        numba.set_num_threads(min(s.threads, numba.config.NUMBA_NUM_THREADS))
-    out = Path(case.output.directory)
-    pdir = out / "particles"
-    pdir.mkdir(parents=True, exist_ok=True)
-    ckpt = out / "checkpoints" / "checkpoint.npz"
-    setup = build_setup(case, s, log)
-    info: dict[str, Any] = {}
-    if s.resume and ckpt.exists():
-        eng, info = read_checkpoint(ckpt, setup.config)
-        log.info(f"dem: resumed from {ckpt} at t = {eng.time:.6g} s (step {eng.step})")
-    else:
-        if s.resume:
-            log.info(f"dem: no checkpoint at {ckpt}; starting afresh")
+
+class DemModel:
+    """The DEM model of a case: the engine and how to advance it (the protocol of
+    :class:`drumflow.run.simulation.SteppingModel`)."""
+
+    label = "dem"
+    snapshot_kind = "particles"
+    stop_error = DemRunError
+
+    def __init__(self, case, settings: DemSettings | None = None, log=None):
+        self.case = case
+        self.settings = s = settings if settings is not None else settings_of(case)
+        self.setup = build_setup(case, s, log)
+        self.engine: Engine | None = None
+        self.records: dict = {}
+        self._reason: str | None = None
+        m = case.material
+        self._ke_bound_per_kg = 50.0 * (2.0 * case.operation.gravity_m_s2 * 2.0 * case.drum.radius_m
+                                        + (case.operation.omega_rad_s * case.drum.radius_m) ** 2)
+        del m
+
+    def start_fresh(self, log) -> dict:
         try:
-            eng, setup, info = filled_engine(case, s, log)
+            self.engine, self.setup, info = filled_engine(self.case, self.settings, log)
         except FillError as exc:
             raise DemRunError(str(exc)) from None
-    try:
-        from drumflow.io import vtk as _vtk  # noqa: F401
+        self.records = dict(info, vtk_entries=[])
+        self._plan(log)
+        return self.records
 
-        vtk_entries: list | None = [(float(t), n) for t, n in info.get("vtk_entries", [])]
-    except ImportError:
-        vtk_entries = None
-        log.info("dem: drumflow.run.vtk not available: no .vtp / .pvd written")
+    def resume(self, arrays: dict, records: dict, source: str) -> dict:
+        self.engine = Engine.from_checkpoint(self.setup.config, arrays)
+        self.records = records
+        self._plan(None)
+        return records
 
-    dt = setup.time_step_s
-    # whole steps to reach duration_s (from a checkpoint: from its time, with this run's time step)
-    total_steps = eng.step + max(0, int(round((s.duration_s - eng.time) / dt)))
-    snap_every = max(1, int(round(s.snapshot_interval_s / dt)))
-    ckpt_every = max(1, int(round(s.checkpoint_interval_s / dt)))
-    m_total = float(eng.state.mass.sum())
-    R = case.drum.radius_m
-    omega = case.operation.omega_rad_s
-    g = case.operation.gravity_m_s2
-    ke_bound = 50.0 * m_total * (2.0 * g * 2.0 * R + (omega * R) ** 2)
-    n = eng.state.n
-    log.info(f"dem: {total_steps} steps of {dt:.3g} s to t = {total_steps * dt:.4g} s; snapshots every "
-             f"{snap_every} steps, checkpoints every {ckpt_every} steps")
+    def _plan(self, log) -> None:
+        s, eng, dt = self.settings, self.engine, self.setup.time_step_s
+        # whole steps to reach duration_s (from a checkpoint: from its time, with this run's time step)
+        self.total_steps = eng.step + max(0, int(round((s.duration_s - eng.time) / dt)))
+        self.snap_every = max(1, int(round(s.snapshot_interval_s / dt)))
+        self.ckpt_every = max(1, int(round(s.checkpoint_interval_s / dt)))
+        self.stop_time_s = s.duration_s
+        self.ke_bound = self._ke_bound_per_kg * float(eng.state.mass.sum())
+        if log is not None:
+            log.info(f"dem: {self.total_steps} steps of {dt:.3g} s to t = {self.total_steps * dt:.4g} s; snapshots "
+                     f"every {self.snap_every} steps, checkpoints every {self.ckpt_every} steps")
 
-    def save_checkpoint():
-        info["vtk_entries"] = vtk_entries or []
-        write_checkpoint(ckpt, eng, info)
+    @property
+    def time(self) -> float:
+        return self.engine.time
 
-    if eng.step == 0:
-        write_snapshot(pdir, 0, eng, vtk_entries)
-        save_checkpoint()
-    progress = simulated_time_progress(s.progress, "dem")
-    wall0 = time.perf_counter()
-    step0 = eng.step
-    try:
-        with progress as bar:
-            task = bar.add_task("dem", total=s.duration_s, completed=eng.time, rate="")
-            while eng.step < total_steps:
-                nxt = min(total_steps, (eng.step // snap_every + 1) * snap_every,
-                          (eng.step // ckpt_every + 1) * ckpt_every, eng.step + 2000)
-                try:
-                    eng.advance(nxt - eng.step)
-                    reason = guard(eng, setup, case, ke_bound)
-                except EngineDiverged as exc:
-                    reason = f"{exc}: " + _hint(setup)
-                if reason is not None:
-                    log.info(f"dem: STOPPED: {reason}; the last good checkpoint {ckpt} is kept")
-                    raise DemRunError(reason + f" (the last good checkpoint {ckpt} is kept)")
-                if eng.step % snap_every == 0 or eng.step == total_steps:
-                    write_snapshot(pdir, -(-eng.step // snap_every), eng, vtk_entries)
-                if eng.step % ckpt_every == 0 or eng.step == total_steps:
-                    save_checkpoint()
-                elapsed = time.perf_counter() - wall0
-                rate = (eng.step - step0) * n / elapsed if elapsed > 0 else 0.0
-                bar.update(task, completed=eng.time, rate=f"{rate:.3g} particle-steps/s")
-    except KeyboardInterrupt:
-        if eng._mid_step == 0 and guard(eng, setup, case, ke_bound) is None:
-            save_checkpoint()
-            log.info(f"dem: interrupted at t = {eng.time:.6g} s; checkpoint written to {ckpt}")
-        raise
-    wall = time.perf_counter() - wall0
-    rate = (eng.step - step0) * n / wall if wall > 0 else 0.0
-    log.info(f"dem: {eng.step - step0} steps x {n} particles in {wall:.3g} s = {rate:.3g} particle-steps/s; "
-             f"{eng.rebuilds} neighbour rebuilds")
-    return _result(case, s, eng, setup, pdir, log, info)
+    @property
+    def steps(self) -> int:
+        return self.engine.step
 
+    def schedules(self) -> dict:
+        """Snapshots and checkpoints every so many steps, and at the last step."""
+        return {"snapshots": ("steps", self.snap_every), "checkpoints": ("steps", self.ckpt_every),
+                "last_step": self.total_steps}
 
-def _result(case, s: DemSettings, eng: Engine, setup: Setup, pdir: Path, log, info: dict) -> ModelResult:
-    import xarray as xr
+    def snapshot_index(self) -> int:
+        return -(-self.engine.step // self.snap_every)
 
-    from drumflow.core import numbers
+    def advance(self, until_time_s: float, until_step: int) -> None:
+        self._reason = None
+        eng = self.engine
+        try:
+            eng.advance(min(until_step, self.total_steps) - eng.step)
+        except EngineDiverged as exc:
+            self._reason = f"{exc}: " + _hint(self.setup)
 
-    metrics: dict[str, Any] = {"simulated_time_s": float(eng.time)}
-    omega = case.operation.omega_rad_s
-    metrics["froude"] = float(numbers.froude_number(omega, case.drum.radius_m, case.operation.gravity_m_s2))
-    metrics["psi_omega"] = float(numbers.psi_omega(omega, case.drum.radius_m, case.operation.gravity_m_s2))
-    meas = None
-    try:
-        from drumflow.core.frames import DrumGeometry
-        from drumflow.measure.measure import analyse_particles
+    def check(self) -> str | None:
+        if self._reason is not None:
+            return self._reason
+        return guard(self.engine, self.setup, self.case, self.ke_bound)
 
-        frames = load_snapshots(pdir)
-        # measure the second half of the run (the first is spin-up)
-        keep = tuple(f for f in frames.frames if f.time >= 0.5 * eng.time)
-        if len(keep) >= 2:
-            from drumflow.core.frames import ParticleFrames
+    def done(self, records: dict) -> bool:
+        return self.engine.step >= self.total_steps
 
-            meas = analyse_particles(ParticleFrames(keep, source_kind="drumflow"), DrumGeometry.from_case(case),
-                                     case=case)
-            for key in ("regime", "froude_modified", "angle_of_repose_deg", "flowing_depth_m",
-                        "surface_velocity_max_m_s", "zone_mass_fractions", "mixing"):
-                if key in meas.metrics:
-                    metrics[key] = meas.metrics[key]
-    except Exception as exc:  # the measurement is optional for the model; say why it is absent
-        log.info(f"dem: measurement of the snapshots failed ({type(exc).__name__}: {exc}); "
-                 "metrics from drumflow.measure left out")
-    tl = np.array(eng.torque_log, float).reshape(-1, 2)
-    from drumflow.report.dem_figures import draw_end_view, draw_time_series, snapshot_kinetic_energy
+    def checkpoint_arrays(self) -> dict[str, np.ndarray]:
+        return self.engine.checkpoint_arrays()
 
-    snaps = sorted(pdir.glob("snapshot_*.npz"))
-    ke_t, ke = snapshot_kinetic_energy(snaps, case.material.particle_density_kg_m3)
-    fields = xr.Dataset(
-        {"drum_torque": ("time", tl[:, 1], {"units": "N m", "long_name":
-                                             "torque about +z exerted by the charge on the drum (chunk mean)"}),
-         "kinetic_energy": ("snapshot_time", ke, {"units": "J", "long_name":
-                                                  "kinetic energy of the charge (translation + rotation)"})},
-        coords={"time": ("time", tl[:, 0], {"units": "s"}),
-                "snapshot_time": ("snapshot_time", ke_t, {"units": "s"})},
-        attrs={"model": "dem", "time_step_s": setup.time_step_s,
-               "time_step_fraction_of_reference": setup.time_step_s / setup.reference_time_s,
-               "reference_time": setup.reference_name, "particles": int(eng.state.n),
-               "settled": int(bool(info.get("settled", True)))})
-    figures: dict = {}
-    captions: dict[str, str] = {}
-    surf = getattr(meas, "surface", None)
-    chord = surf.chord if surf is not None else None
-    angle = float(surf.angle_fit_deg) if surf is not None else None
-    lift = s.lifters
-    lifters = (lift.count, lift.height_m, lift.thickness_m) if lift.count else None
-    if snaps:
-        last = snaps[-1]
-        rpm = case.operation.omega_rad_s * 30.0 / math.pi
-        figures["dem_end_view"] = lambda path, dpi: draw_end_view(
-            path, dpi, last, case.drum.radius_m, omega, rpm, chord=chord, angle_deg=angle, lifters=lifters)
-        captions["dem_end_view"] = (
-            "End view of the last snapshot: particle centres projected on the drum cross-section, coloured by "
-            "speed; dashed: the measured mid-chord free surface (second half of the run)"
-            + (f", dynamic angle {angle:.1f} deg." if angle is not None else "."))
-    figures["dem_time_series"] = lambda path, dpi: draw_time_series(path, dpi, tl[:, 0], tl[:, 1], ke_t, ke, omega)
-    captions["dem_time_series"] = ("Torque the charge exerts on the drum (chunk means; negative = resisting, power "
-                                   "draw = -torque omega) and the kinetic energy of the charge at the snapshots.")
-    return ModelResult(metrics=metrics, fields=fields, figures=figures, captions=captions)
+    def snapshot(self) -> dict[str, np.ndarray]:
+        return snapshot_arrays(self.engine)
+
+    def rate_text(self, steps: int, wall_s: float) -> str:
+        rate = steps * self.engine.state.n / wall_s if wall_s > 0 else 0.0
+        return f"{rate:.3g} particle-steps/s"
+
+    def finish_log(self, log, steps: int, wall_s: float) -> None:
+        n = self.engine.state.n
+        rate = steps * n / wall_s if wall_s > 0 else 0.0
+        log.info(f"dem: {steps} steps x {n} particles in {wall_s:.3g} s = {rate:.3g} particle-steps/s; "
+                 f"{self.engine.rebuilds} neighbour rebuilds")

@@ -1,0 +1,54 @@
+"""The figures a model asks for (:class:`drumflow.core.result.FigureRequest`), drawn here: a model
+never draws or writes a file. One table maps a request's ``kind`` to its drawing; a new figure is one
+drawing function and one line of :data:`DRAWINGS`.
+
+The DEM end view also shows the measured free surface, so the drawings receive the measurement of
+the run (or None).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from drumflow.core.result import FigureRequest
+from drumflow.report import continuum_figures, dem_figures
+
+
+def _end_view(path: Path, dpi: int, data: dict, measurement) -> str:
+    surf = getattr(measurement, "surface", None)
+    chord = surf.chord if surf is not None else None
+    angle = float(surf.angle_fit_deg) if surf is not None else None
+    dem_figures.draw_end_view(path, dpi, data["snapshot"], data["radius_m"], data["omega_rad_s"], data["speed_rpm"],
+                              chord=chord, angle_deg=angle, lifters=data["lifters"])
+    return ("End view of the last snapshot: particle centres projected on the drum cross-section, coloured by "
+            "speed; dashed: the measured mid-chord free surface (second half of the run)"
+            + (f", dynamic angle {angle:.1f} deg." if angle is not None else "."))
+
+
+def _time_series(path: Path, dpi: int, data: dict, measurement) -> None:
+    dem_figures.draw_time_series(path, dpi, data["time"], data["torque"], data["ke_time"], data["ke"], data["omega"])
+
+
+def _field(path: Path, dpi: int, data: dict, measurement) -> None:
+    continuum_figures.draw_field(path, dpi, **data)
+
+
+def _profile(path: Path, dpi: int, data: dict, measurement) -> None:
+    continuum_figures.draw_profile(path, dpi, data["prof"], data["omega"], data["angle"])
+
+
+#: request kind -> drawing(path, dpi, data, measurement) returning a caption or None
+DRAWINGS = {
+    "continuum_field": _field,
+    "continuum_profile": _profile,
+    "dem_end_view": _end_view,
+    "dem_time_series": _time_series,
+}
+
+
+def draw(request: FigureRequest, path: Path, dpi: int, measurement=None) -> str | None:
+    """Draw ``request`` into ``path``; returns the caption the drawing wrote, if any."""
+    if callable(request):  # a model that still hands over a drawing function
+        request(path, dpi)
+        return None
+    return DRAWINGS[request.kind](path, dpi, request.data, measurement)

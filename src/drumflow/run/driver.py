@@ -1,0 +1,100 @@
+"""One run of a case on its model: the stepping models (continuum, DEM) through the one
+:class:`~drumflow.run.simulation.Simulation` loop, the analytic model directly.
+
+For a stepping model (a class in :data:`drumflow.core.registry.MODELS`): build it, start it fresh -- or, with ``resume``,
+from the folder's checkpoint, or stop with one line when there is none -- give the loop its
+callbacks (snapshots, the steady-state test, checkpoints) from the model's schedules, run, then read
+the snapshots back and hand them to the model's result function. Every file this writes goes under
+the result folder, atomically; a model writes none.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from drumflow.core.registry import load_model
+from drumflow.core.result import ModelResult
+from drumflow.run.checkpoint import CHECKPOINT_NAME, checkpoint_to_resume, read_checkpoint
+from drumflow.run.simulation import Callback, IterationInterval, Simulation, TimeInterval
+from drumflow.run.snapshots import (FIELD_SNAPSHOTS, PARTICLE_SNAPSHOTS, load_field_snapshots,
+                                    load_particle_snapshots, particle_snapshot_paths, write_field_snapshot,
+                                    write_particle_snapshot)
+from drumflow.run.steady import SteadyState
+
+
+def _set_threads(threads: int | None) -> None:
+    if threads is not None:
+        import numba
+
+        numba.set_num_threads(min(threads, numba.config.NUMBA_NUM_THREADS))
+
+
+def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
+    """Run ``case`` on its model, or on model ``kind`` with ``settings`` instead of the case's own."""
+    kind = kind or case.model.kind
+    model_class, result_function = load_model(kind)
+    if result_function is None:  # a model without time steps
+        return model_class(case, log)
+    model = model_class(case, settings, log)
+    _set_threads(model.settings.threads)
+    out = Path(case.output.directory)
+    ckpt = out / CHECKPOINT_NAME
+    if model.settings.resume:
+        path = checkpoint_to_resume(out)
+        arrays, records = read_checkpoint(path)
+        model.resume(arrays, records, str(path))
+        log.info(f"{kind}: resumed from {path} at t = {model.time:.6g} s (step {model.steps})")
+        fresh = False
+    else:
+        model.start_fresh(log)
+        fresh = True
+    sim = Simulation(model, model.records, callbacks(model, out, log), ckpt, log, progress=model.settings.progress,
+                     stop_error=model.stop_error)
+    if fresh:
+        sim.start_fresh()
+    sim.run()
+    if kind == "continuum":
+        log.info(f"continuum: {sim.steps_run} steps in {sim.wall_s:.3g} s "
+                 f"({sim.steps_run / sim.wall_s if sim.wall_s > 0 else 0:.3g} steps/s) to t = {model.time:.6g} s")
+        times, stacks = load_field_snapshots(out / FIELD_SNAPSHOTS, int(model.records["n_out"]))
+        return result_function(case, model.setup, model.records, times, stacks, log)
+    model.finish_log(log, sim.steps_run, sim.wall_s)
+    pdir = out / PARTICLE_SNAPSHOTS
+    return result_function(case, model, load_particle_snapshots(pdir), particle_snapshot_paths(pdir), log)
+
+
+def callbacks(model, out: Path, log) -> list[Callback]:
+    """The snapshot writer (with the steady-state test for field outputs) and the checkpointer, on
+    the model's schedules."""
+    plan = model.schedules()
+    if plan["snapshots"][0] == "time":
+        _, interval, count_key = plan["snapshots"]
+        sdir = out / FIELD_SNAPSHOTS
+        sdir.mkdir(parents=True, exist_ok=True)
+        steady = SteadyState.of(model.settings, log, model.label)
+
+        def write_fields(sim) -> None:
+            # everything is computed first and the records updated last, so they stay consistent
+            t, arrays = model.snapshot()
+            k = sim.records[count_key]
+            write_field_snapshot(sdir, k, t, arrays)
+            steady.record(sim.records, t, model.monitors())
+            sim.records[count_key] = k + 1
+
+        outputs = Callback("snapshots", TimeInterval(interval, aligned=True, count_key=count_key,
+                                                     stop_time_s=plan["stop_time_s"]), write_fields)
+        checkpoints = Callback("checkpoint", TimeInterval(plan["checkpoints"][1]), lambda sim: sim.save_checkpoint(),
+                               when_finished=False)
+        return [outputs, checkpoints]
+    pdir = out / PARTICLE_SNAPSHOTS
+    pdir.mkdir(parents=True, exist_ok=True)
+    last = plan["last_step"]
+
+    def write_particles(sim) -> None:
+        entries = [(float(t), n) for t, n in sim.records.get("vtk_entries", [])]
+        write_particle_snapshot(pdir, model.snapshot_index(), model.snapshot(), entries)
+        sim.records["vtk_entries"] = entries
+
+    return [Callback("snapshots", IterationInterval(plan["snapshots"][1], last), write_particles),
+            Callback("checkpoint", IterationInterval(plan["checkpoints"][1], last), lambda sim: sim.save_checkpoint(),
+                     when_finished=False)]
