@@ -187,7 +187,7 @@ def regime(case: Case | str | Path | None = None, out: str | Path | None = None)
 def pattern(case: Case | str | Path | None = None, out: str | Path | None = None) -> dict[str, Any]:
     """The three-zone flow pattern of seed 000 for a case (the answer of ``drumflow pattern``).
 
-    Returns the pattern metrics (SPEC.md keys plus the pattern's own); with ``out``, writes
+    Returns the pattern metrics (the metrics.json keys plus the pattern's own); with ``out``, writes
     ``out/pattern.png`` and ``out/metrics.json``. Raises ``ValueError`` with the reason when the
     pattern cannot be built for the case (e.g. a regime without a sliding layer).
     """

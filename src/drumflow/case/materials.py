@@ -4,7 +4,7 @@ Every value is SI. Each entry names the source it comes from; a value the source
 marked ``assumed`` in :attr:`Material.notes` with the reason for the value chosen, so a user can see
 at a glance what is measured and what is an assumed value they should override from their own data.
 
-Sources (see ``shared/seeds/README.md``):
+Sources (the papers are listed in docs/models/README.md):
 
 * 001 -- Chen et al. 2024, Phys. Fluids 36, 103324: 2 mm POM, glass and stainless-steel beads,
   densities from section II, ``mu_s``/``mu_d`` from Table III, initial packing fraction 0.618,
@@ -34,7 +34,8 @@ class Material:
         packing_fraction: bulk solid fraction of the bed at rest (001: 0.618); the fill degree and
             the particle count are related through it.
         mu_s, mu_d: the mu(I) friction limits of 001 eq 14 -- mu_s = tan(theta_stop) at I -> 0 and
-            mu_d = tan(theta_start) at large I, mu_d > mu_s (SPEC.md "Known traps").
+            mu_d = tan(theta_start) at large I, so mu_d > mu_s (001 eq 14 is read
+            with the larger limit at large I).
         inertial_number_i0: I0 of mu(I).
         internal_friction_angle_deg: the angle of internal friction phi used by the plastic
             (Mohr-Coulomb) models, such as the three-zone pattern of 000. ``None`` means "derive it":

@@ -3,7 +3,7 @@
 A :class:`Frame` is one snapshot (time, id, position (N, 3), velocity (N, 3), radius, type, optional
 angular velocity); :class:`ParticleFrames` is a time series of them with the kind of source it came
 from. :class:`DrumGeometry` is the drum: centre of the cross-section, axis, radius, length and signed
-rotation speed (SPEC.md conventions: positive omega turns the drum counter-clockwise seen from +axis).
+rotation speed (positive omega turns the drum counter-clockwise seen from +axis).
 
 All analysis works in *drum coordinates*: ``x`` horizontal in the cross-section, ``y`` up (gravity
 -y), ``z`` along the axis, the origin on the axis, so that any source (axis along x or z, a centre off

@@ -28,7 +28,7 @@ class ModelResult:
     """The output of one model run.
 
     Attributes:
-        metrics: SPEC.md metrics the model can give (SI, angles in degrees); absent keys mean the
+        metrics: the metrics.json keys the model can give (SI, angles in degrees); absent keys mean the
             model cannot give them -- never ``None`` or NaN.
         fields: an ``xarray.Dataset`` with CF-style names and units, or ``None``.
         figures: file stem (``"pattern"``) -> :class:`FigureRequest` drawn by the report layer into
