@@ -86,7 +86,7 @@ def test_settling_column_packs_without_overshoot(implicit):
     assert abs(S.state.solid_volume(g) / m0 - 1) < 1e-12
     M = m0 / (g.nx * g.h)
     phi0 = S.state.phi[0, 0]
-    expect = _eq11_inverse((RHO - AIR.density_kg_m3) * 9.81 * (M - 0.5 * phi0 * g.h), st)
+    expect = _eq11_inverse((RHO - AIR.density_kg_m3) * (-S.g[1]) * (M - 0.5 * phi0 * g.h), st)
     assert phi0 == pytest.approx(expect, abs=2e-3)
     assert np.abs(S.state.phi - phi_late).max() < 5e-4
     bed = S.state.phi > 0.5

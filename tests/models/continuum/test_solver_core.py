@@ -24,7 +24,7 @@ def test_hydrostatic_column_balances_every_face_exactly():
     surface face (empty cell above) likewise; each phi is the closure's inverse at its p_s."""
     S = _solver(strip_grid(1, 12, 0.002))
     phis, ps = S.hydrostatic_column(8, 7)
-    dr = (S.rho_s - S.rho_f) * 9.81 * S.grid.h
+    dr = (S.rho_s - S.rho_f) * (-S.g[1]) * S.grid.h
     assert ps[0] == pytest.approx(0.5 * phis[0] * dr, rel=1e-9)
     assert np.allclose(np.diff(ps), 0.5 * (phis[1:] + phis[:-1]) * dr, rtol=1e-9)
     p_back = S.pressure_of(phis, np.zeros_like(phis))

@@ -73,6 +73,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.continuum import operators as op
 from drumflow.models.continuum.closures.base import SolidState
 from drumflow.models.continuum.closures.end_walls import NoEndWalls
@@ -122,12 +123,12 @@ class ContinuumSolver:
     """Two-phase solver on ``grid`` with a :class:`.closures.registry.ClosureSet` ``closures``.
 
     ``rho_s`` [kg/m^3]; ``fluid_density``, ``fluid_viscosity`` [kg/m^3, Pa s]; ``gravity`` (gx, gy)
-    [m/s^2]; ``walls`` the rigid wall motion; ``phi_max`` the upper bound of the solid fraction
-    (default: the closure's ``phi_max``).
+    [m/s^2] (default: standard gravity along -y; a run passes its case's); ``walls`` the rigid wall
+    motion; ``phi_max`` the upper bound of the solid fraction (default: the closure's ``phi_max``).
     """
 
     def __init__(self, grid: Grid, closures, rho_s: float, fluid_density: float, fluid_viscosity: float,
-                 gravity=(0.0, -9.81), walls: WallMotion = WallMotion(), phi_max: float | None = None,
+                 gravity=(0.0, -STANDARD_GRAVITY_M_S2), walls: WallMotion = WallMotion(), phi_max: float | None = None,
                  options: SolverOptions | None = None):
         self.grid = grid
         self.closures = closures
