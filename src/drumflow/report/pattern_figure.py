@@ -79,7 +79,21 @@ def draw_pattern(
     ax = fig.add_axes([0.04, 0.16, 0.92, 0.76])
     ax.set_aspect("equal")
     ax.set_axis_off()
+    _draw_zones(ax, pattern, R)
+    _draw_lines(ax, pattern, R)
+    vmax = _draw_profiles(ax, pattern, R, kv)
+    _draw_points(ax, pattern)
+    _draw_rotation_and_gravity(ax, R)
+    _draw_scale_bars(ax, R, kv, vmax)
+    lim = 1.2 * R
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-1.2 * R, lim)
+    _draw_legend(fig, pattern, R)
+    _draw_titles(fig, pattern, R, title)
+    return save_figure(fig, path, dpi)
 
+
+def _draw_zones(ax, pattern: FlowPattern, R: float) -> None:
     # zones
     for key, (color, _label) in ZONE_STYLE.items():
         poly = pattern.zone_polygons[key]
@@ -88,6 +102,9 @@ def draw_pattern(
     ax.add_patch(Circle((0.0, 0.0), R, fill=False, lw=2.0, color="k", zorder=5))
     ax.plot([0], [0], marker="+", color="k", ms=8, zorder=5)
 
+
+
+def _draw_lines(ax, pattern: FlowPattern, R: float) -> None:
     # free surface, layer base
     fs = pattern.free_surface_xy
     ax.plot(fs[:, 0], fs[:, 1], color="k", lw=1.4, zorder=4)
@@ -105,6 +122,10 @@ def draw_pattern(
     if len(zb) > 1:
         ax.plot(zb[:, 0], zb[:, 1], color="#b22222", lw=2.2, zorder=6)
 
+
+
+def _draw_profiles(ax, pattern: FlowPattern, R: float, kv: float) -> float:
+    """The layer and quasi-solid velocity profiles to one scale; returns the largest speed drawn."""
     # velocity profiles (000 steps 24-28), one scale
     vmax = pattern.omega_rad_s * R
     for sp in pattern.sections:
@@ -128,6 +149,10 @@ def draw_pattern(
         ax.plot([o3[0]], [o3[1]], "o", color="k", ms=3, zorder=8)
         vmax = max(vmax, float(np.max(np.abs(sp.velocity_m_s))))
 
+    return vmax
+
+
+def _draw_points(ax, pattern: FlowPattern) -> None:
     # named points
     offsets = {"A": (6, 4), "H": (6, -8), "B": (6, -10), "C": (-12, 6), "D": (-12, 4), "E": (-4, -14)}
     for name, (dx, dy) in offsets.items():
@@ -137,6 +162,9 @@ def draw_pattern(
         ax.plot([p[0]], [p[1]], "o", color="k", ms=3.5, zorder=9)
         ax.annotate(name, p, xytext=(dx, dy), textcoords="offset points", fontsize=10, zorder=9)
 
+
+
+def _draw_rotation_and_gravity(ax, R: float) -> None:
     # rotation and gravity
     ang0, ang1 = math.radians(100), math.radians(140)
     rr = 1.08 * R
@@ -157,6 +185,9 @@ def draw_pattern(
                                  mutation_scale=12, color="k", lw=1.2))
     ax.annotate("g", (-1.0 * R, 0.83 * R), fontsize=12)
 
+
+
+def _draw_scale_bars(ax, R: float, kv: float, vmax: float) -> None:
     # scale bar
     vref = _nice(0.5 * vmax)
     x0, y0 = -R, -1.13 * R
@@ -169,10 +200,9 @@ def draw_pattern(
     ax.annotate(f"{lref * 100:g} cm", (xb + 0.5 * lref, y0), xytext=(0, 5), textcoords="offset points",
                 ha="center", fontsize=9)
 
-    lim = 1.2 * R
-    ax.set_xlim(-lim, lim)
-    ax.set_ylim(-1.2 * R, lim)
 
+
+def _draw_legend(fig, pattern: FlowPattern, R: float) -> None:
     handles = [Patch(facecolor=c, label=lab) for c, lab in ZONE_STYLE.values()]
     handles += [
         Line2D([], [], color="#b22222", lw=2.2, label="sliding line AB, boundary of zone II"),
@@ -189,6 +219,9 @@ def draw_pattern(
     ]
     fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=8, frameon=False)
 
+
+
+def _draw_titles(fig, pattern: FlowPattern, R: float, title: str | None) -> None:
     if title is None:
         title = (
             f"Three-zone flow pattern (000): ψω = {pattern.psi_omega:.2f}, κ = {pattern.fill:.2f}, "
@@ -204,8 +237,6 @@ def draw_pattern(
         sub += "\nestimated: " + ", ".join(pattern.estimated_inputs)
     fig.suptitle(title, fontsize=11, y=0.985)
     fig.text(0.5, 0.935, sub, ha="center", va="top", fontsize=8.5)
-
-    return save_figure(fig, path, dpi)
 
 
 def _arrow(ax, p, q, color, lw=0.8):

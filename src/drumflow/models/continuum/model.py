@@ -210,29 +210,7 @@ def guard(setup: Setup, dt: float, mass0: float) -> str | None:
     if drift > s.guard_mass_drift:
         return (f"solid mass drifted by {drift:.3g} (relative; limit {s.guard_mass_drift:g}) at t = {t:.6g} s; likely "
                 "cause: the bounded advection clipped fluxes (phi at 0 or phi_max in cut cells) or a state out of "
-                "bounds; try a smaller courant or a finer mesh")
-    return None
-
-
-def guard(setup: Setup, dt: float, mass0: float) -> str | None:
-    """None if the state after a step is sound, else the reason to stop with its likely cause."""
-    solver, s = setup.solver, setup.settings
-    st = solver.state
-    t = st.time
-    if not math.isfinite(dt) or dt < GUARD_DT_MIN:
-        return f"the time step collapsed to {dt:.3g} s at t = {t:.6g} s; " + _stiffness_hint(s)
-    for name in ("phi", "us", "vs", "uf", "vf", "p"):
-        if not np.all(np.isfinite(getattr(st, name))):
-            return f"NaN or infinity in {name} at t = {t:.6g} s (step {st.steps}); " + _stiffness_hint(s)
-    speed = solver.max_solid_speed(GUARD_PHI_MIN)
-    if speed > setup.speed_limit:
-        return (f"solid speed {speed:.3g} m/s above the bound {setup.speed_limit:.3g} m/s "
-                f"({s.guard_speed_factor:g} x (omega R + sqrt(4 g R))) at t = {t:.6g} s; " + _stiffness_hint(s))
-    drift = abs(st.solid_volume(solver.grid) / mass0 - 1.0)
-    if drift > s.guard_mass_drift:
-        return (f"solid mass drifted by {drift:.3g} (relative; limit {s.guard_mass_drift:g}) at t = {t:.6g} s; likely "
-                "cause: the bounded advection clipped fluxes (phi at 0 or phi_max in cut cells) or a state out of "
-                "bounds; try a smaller courant or a finer mesh")
+                "bounds; try a smaller numerics.courant or a finer mesh")
     return None
 
 

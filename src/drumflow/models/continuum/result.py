@@ -9,6 +9,7 @@ velocities are phase-weighted (Favre) time means.
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from typing import Any
 
@@ -43,6 +44,46 @@ def _profile(x, y, u, v, phi, angle_deg, intercept, R, threshold, n=200):
     return depth, ut, ph, s0
 
 
+def _snapshot_and_mean_variables(stacks: dict[str, np.ndarray], sel: np.ndarray, avg_from: float) -> dict:
+    """Every snapshot variable and its time mean over the snapshots ``sel`` (the dataset's variables)."""
+    data = {}
+    phi_sel = np.nan_to_num(stacks["phi_s"][sel].astype(float))
+    for name, arr in stacks.items():
+        units, long = VARIABLES.get(name, ("1", name))
+        data[name] = (("time", "y", "x"), arr, {"units": units, "long_name": long})
+        part = arr[sel].astype(float)
+        # phase velocities: phase-weighted (Favre) time means, so that the velocity of a cell
+        # that is nearly empty of that phase for part of the window does not dominate it
+        w = {"u_s": phi_sel, "v_s": phi_sel, "u_f": 1.0 - phi_sel, "v_f": 1.0 - phi_sel}.get(name)
+        ok = np.isfinite(part)
+        w = ok.astype(float) if w is None else np.where(ok, w, 0.0)
+        wsum = w.sum(axis=0)
+        mean = np.where(wsum > 0, (w * np.where(ok, part, 0.0)).sum(axis=0) / np.where(wsum > 0, wsum, 1.0), np.nan)
+        how = "phase-weighted time mean" if name in ("u_s", "v_s", "u_f", "v_f") else "time mean"
+        data[name + "_mean"] = (("y", "x"), mean.astype(np.float32),
+                                {"units": units, "long_name": f"{long}, {how} over t >= {avg_from:.4g} s"})
+    return data
+
+
+def _measurable(stacks: dict[str, np.ndarray], sel: np.ndarray, times: np.ndarray, x: np.ndarray, y: np.ndarray):
+    """What drumflow.measure measures: the averaged snapshots, under its variable names."""
+    import xarray as xr
+
+    meas_vars = {"phi_s": "phi_s", "velocity_x": "u_s", "velocity_y": "v_s",
+                 "fluid_pressure_excess": "p_f_excess", "granular_temperature": "granular_temperature"}
+    # cells below GUARD_PHI_MIN go without velocity: dilute cells' velocities are unreliable
+    # (docs/models/continuum.md, "Known limitations") and would dominate surface-speed maxima
+    dilute = stacks["phi_s"][sel] < GUARD_PHI_MIN
+    mvars = {}
+    for k, src in meas_vars.items():
+        if src in stacks:
+            a = stacks[src][sel].astype(float)
+            if k.startswith("velocity"):
+                a = np.where(dilute, np.nan, a)
+            mvars[k] = (("time", "y", "x"), a)
+    return xr.Dataset(mvars, coords={"time": times[sel], "x": x, "y": y})
+
+
 def continuum_result(case, setup, meta: dict, times: np.ndarray, stacks: dict[str, np.ndarray], log) -> ModelResult:
     """The :class:`ModelResult` of a finished run: ``meta`` its records, ``times`` and ``stacks``
     (name -> (T, ny, nx)) its snapshots."""
@@ -62,48 +103,18 @@ def continuum_result(case, setup, meta: dict, times: np.ndarray, stacks: dict[st
     coords = {"time": ("time", times, {"units": "s", "long_name": "simulated time"}),
               "x": ("x", x, {"units": "m", "long_name": "cell centre x (drum axis at the origin)"}),
               "y": ("y", y, {"units": "m", "long_name": "cell centre y (gravity along -y)"})}
-    data = {}
-    phi_sel = np.nan_to_num(stacks["phi_s"][sel].astype(float))
-    for name, arr in stacks.items():
-        units, long = VARIABLES.get(name, ("1", name))
-        data[name] = (("time", "y", "x"), arr, {"units": units, "long_name": long})
-        part = arr[sel].astype(float)
-        # phase velocities: phase-weighted (Favre) time means, so that the velocity of a cell
-        # that is nearly empty of that phase for part of the window does not dominate it
-        w = {"u_s": phi_sel, "v_s": phi_sel, "u_f": 1.0 - phi_sel, "v_f": 1.0 - phi_sel}.get(name)
-        ok = np.isfinite(part)
-        w = ok.astype(float) if w is None else np.where(ok, w, 0.0)
-        wsum = w.sum(axis=0)
-        mean = np.where(wsum > 0, (w * np.where(ok, part, 0.0)).sum(axis=0) / np.where(wsum > 0, wsum, 1.0), np.nan)
-        how = "phase-weighted time mean" if name in ("u_s", "v_s", "u_f", "v_f") else "time mean"
-        data[name + "_mean"] = (("y", "x"), mean.astype(np.float32),
-                                {"units": units, "long_name": f"{long}, {how} over t >= {avg_from:.4g} s"})
+    data = _snapshot_and_mean_variables(stacks, sel, avg_from)
     ds = xr.Dataset(data, coords=coords,
                     attrs={"model": "continuum", "cell_size_m": grid.h, "cell_size_over_radius": grid.h / R,
                            "cells_active": int(grid.n_active), "average_from_s": float(avg_from),
                            "steady_state_reached": int(steady_from is not None),
                            "closures": f"drag={s.drag}, solid_stress={s.solid_stress}, "
                                        f"pressure_model={s.pressure_model}, frictional={s.frictional}, wall={s.wall}"})
-    import importlib.util
-
     if importlib.util.find_spec("netCDF4") is not None:
         for name in ds.data_vars:
             ds[name].encoding.update({"zlib": True, "complevel": 4})
 
-    # what drumflow.measure measures: the averaged snapshots, under its variable names
-    meas_vars = {"phi_s": "phi_s", "velocity_x": "u_s", "velocity_y": "v_s",
-                 "fluid_pressure_excess": "p_f_excess", "granular_temperature": "granular_temperature"}
-    # cells below GUARD_PHI_MIN go without velocity: dilute cells' velocities are unreliable
-    # (docs/models.md, solver "Known limitations") and would dominate surface-speed maxima
-    dilute = stacks["phi_s"][sel] < GUARD_PHI_MIN
-    mvars = {}
-    for k, src in meas_vars.items():
-        if src in stacks:
-            a = stacks[src][sel].astype(float)
-            if k.startswith("velocity"):
-                a = np.where(dilute, np.nan, a)
-            mvars[k] = (("time", "y", "x"), a)
-    measurable = xr.Dataset(mvars, coords={"time": times[sel], "x": x, "y": y})
+    measurable = _measurable(stacks, sel, times, x, y)
 
     angles = np.array(meta["angles"], float)
     energies = np.array(meta["energies"], float)

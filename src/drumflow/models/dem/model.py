@@ -16,11 +16,10 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from drumflow.core.result import ModelResult, RunStopped
+from drumflow.core.result import RunStopped
 from drumflow.models.dem.contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from drumflow.models.dem.contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
 from drumflow.models.dem.engine import Engine, EngineConfig, EngineDiverged
@@ -201,10 +200,8 @@ class DemModel:
         self.engine: Engine | None = None
         self.records: dict = {}
         self._reason: str | None = None
-        m = case.material
         self._ke_bound_per_kg = 50.0 * (2.0 * case.operation.gravity_m_s2 * 2.0 * case.drum.radius_m
                                         + (case.operation.omega_rad_s * case.drum.radius_m) ** 2)
-        del m
 
     def start_fresh(self, log) -> dict:
         try:
