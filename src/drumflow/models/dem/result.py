@@ -28,7 +28,7 @@ def snapshot_kinetic_energy(frames: ParticleFrames, density: float) -> tuple[np.
         a = f.radius
         m = density * 4.0 / 3.0 * math.pi * a**3
         e = 0.5 * np.sum(m * np.sum(f.velocity ** 2, axis=1))
-        e += 0.5 * np.sum(0.4 * m * a * a * np.sum(f.angular_velocity ** 2, axis=1))
+        e += 0.5 * np.sum(0.4 * m * a * a * np.sum(f.omega ** 2, axis=1))
         t.append(float(f.time))
         ke.append(float(e))
     return np.array(t), np.array(ke)
