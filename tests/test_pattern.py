@@ -14,6 +14,7 @@ from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.analytic import pattern as P
 from drumflow.models.analytic.pattern import (
     LayerSection,
@@ -31,7 +32,7 @@ from drumflow.models.analytic.pattern import (
     three_zone_pattern,
 )
 
-G = 9.81
+G = STANDARD_GRAVITY_M_S2  # the default g of three_zone_pattern
 PHI = math.radians(33.0)
 GAMMA = 1500.0 * G
 R = 0.2

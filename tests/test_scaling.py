@@ -22,6 +22,7 @@ from drumflow.models.analytic.scaling import (
     theta_ave_rad,
 )
 from drumflow.case.materials import get_fluid, get_material
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.core.numbers import froude_modified, rpm_to_rad_s
 
 GLASS = get_material("glass")
@@ -46,7 +47,8 @@ def test_table_i_holds_001s_data():
     pom_water = by_key[("pom", "submerged", 20.0)]
     assert (pom_water.particle_density_kg_m3, pom_water.fluid_density_kg_m3) == (1382.0, 997.8)
     assert (pom_water.mu_s, pom_water.mu_d) == (0.39, 0.72)  # Table III
-    assert pom_water.froude_modified == pytest.approx(0.347320, rel=1e-5)  # hand value, test_numbers
+    # the hand value of test_numbers, 0.347320 at g = 9.81, at the default g = 9.80665: * sqrt(9.81/9.80665)
+    assert pom_water.froude_modified == pytest.approx(0.347379, rel=1e-5)
     assert by_key[("glass", "dry", 10.0)].fluid == "air"
 
 
@@ -137,7 +139,7 @@ def test_bagnold_layer_carries_the_rolling_flux(fluid, angle):
     # du/dz = I sqrt(p/rho_s)/d, u(0) = 0; its flux must equal omega L^2 / 2 (the solid-body mass balance).
     est = _estimate(10.0, fluid, angle)
     rho_s = GLASS.particle_density_kg_m3
-    g_reduced = 9.81 * (rho_s - fluid.density_kg_m3) / rho_s
+    g_reduced = STANDARD_GRAVITY_M_S2 * (rho_s - fluid.density_kg_m3) / rho_s
     z = np.linspace(0.0, est.depth_m, 20001)
     pressure = GLASS.packing_fraction * rho_s * g_reduced * math.cos(est.angle_rad) * (est.depth_m - z)
     shear_rate = est.inertial_number * np.sqrt(pressure / rho_s) / GLASS.particle_diameter_m

@@ -14,7 +14,8 @@ Sources:
   (eq 15), the Stokes number St (caption of Fig. 5), the drum Reynolds number Re (text below eq 16)
   and the pore pressure number K (eq 16).
 
-The default g of every function is :data:`STANDARD_GRAVITY_M_S2`; a case passes its own.
+The default g of every function is the standard acceleration of gravity,
+:data:`drumflow.core.constants.STANDARD_GRAVITY_M_S2` (9.80665 m/s2); a case passes its own.
 
 Two definitions of "Froude number" are in use and drumflow keeps them apart:
 
@@ -32,10 +33,7 @@ import math
 
 import numpy as np
 
-#: The default g (m/s2). NOT yet drumflow.core.constants.STANDARD_GRAVITY_M_S2 (9.80665): switching
-#: moves the 001 Table I refit (its Fr* use this default) and so the analytic angle of repose by
-#: -2.6e-5 relative; issue 18 leaves that change to a separate, recorded step.
-STANDARD_GRAVITY_M_S2 = 9.81
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 
 _RPM_PER_RAD_S = 60.0 / (2.0 * math.pi)
 

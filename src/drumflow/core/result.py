@@ -7,12 +7,7 @@ The pipeline (:func:`drumflow.api.run`) adds the keys every result has (``drumfl
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any, Callable
-
-#: a figure maker: writes one PNG to the given path at the given dpi
-FigureMaker = Callable[[Path, int], None]
-
+from typing import Any
 
 @dataclass(frozen=True)
 class FigureRequest:

@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from drumflow.core.result import FigureRequest
-from drumflow.report import continuum_figures, dem_figures
+from drumflow.report import continuum_figures, dem_figures, pattern_figure, regime_map
 
 
 def _end_view(path: Path, dpi: int, data: dict, measurement) -> str:
@@ -37,8 +37,19 @@ def _profile(path: Path, dpi: int, data: dict, measurement) -> None:
     continuum_figures.draw_profile(path, dpi, data["prof"], data["omega"], data["angle"])
 
 
+def _regime_map(path: Path, dpi: int, data: dict, measurement) -> None:
+    regime_map.draw_regime_map(path, data["wall_friction"], data["particle_to_drum_diameter_ratio"],
+                               data["bed_friction_angle_rad"], case_point=data["case_point"], dpi=dpi)
+
+
+def _pattern(path: Path, dpi: int, data: dict, measurement) -> None:
+    pattern_figure.draw_pattern(data["pattern"], path, dpi=dpi)
+
+
 #: request kind -> drawing(path, dpi, data, measurement) returning a caption or None
 DRAWINGS = {
+    "analytic_pattern": _pattern,
+    "analytic_regime_map": _regime_map,
     "continuum_field": _field,
     "continuum_profile": _profile,
     "dem_end_view": _end_view,
@@ -48,7 +59,4 @@ DRAWINGS = {
 
 def draw(request: FigureRequest, path: Path, dpi: int, measurement=None) -> str | None:
     """Draw ``request`` into ``path``; returns the caption the drawing wrote, if any."""
-    if callable(request):  # a model that still hands over a drawing function
-        request(path, dpi)
-        return None
     return DRAWINGS[request.kind](path, dpi, request.data, measurement)

@@ -24,7 +24,7 @@ import numpy as np
 
 from drumflow.core import numbers
 from drumflow.case import Case
-from drumflow.core.result import ModelResult
+from drumflow.core.result import FigureRequest, ModelResult
 from drumflow.models.analytic import pattern as pattern_model
 from drumflow.models.analytic import regimes, scaling
 
@@ -242,26 +242,19 @@ def run_analytic(case: Case, log) -> ModelResult:
         if note:
             log.info(note)
     metrics = analytic_metrics(answers)
-    figures: dict = {}
-    captions: dict[str, str] = {}
-
-    from drumflow.report.regime_map import draw_regime_map
-
     m = case.material
-
-    def regime_map(path, dpi):
-        draw_regime_map(
-            path, m.wall_friction, m.particle_diameter_m / (2 * case.drum.radius_m), math.atan(m.mu_d),
-            case_point=(case.operation.fill, answers.groups["froude"]), dpi=dpi,
-        )
-
-    figures["regime_map"] = regime_map
-    captions["regime_map"] = "Regime map: Froude number against fill, the case marked with a star."
+    figures = {
+        "regime_map": FigureRequest("analytic_regime_map", {
+            "wall_friction": m.wall_friction,
+            "particle_to_drum_diameter_ratio": m.particle_diameter_m / (2 * case.drum.radius_m),
+            "bed_friction_angle_rad": math.atan(m.mu_d),
+            "case_point": (case.operation.fill, answers.groups["froude"]),
+        })
+    }
+    captions = {"regime_map": "Regime map: Froude number against fill, the case marked with a star."}
     fields = None
     if answers.pattern is not None:
-        from drumflow.report.pattern_figure import draw_pattern
-
-        figures["pattern"] = lambda path, dpi: draw_pattern(answers.pattern, path, dpi=dpi)
+        figures["pattern"] = FigureRequest("analytic_pattern", {"pattern": answers.pattern})
         captions["pattern"] = ("Three-zone flow pattern (000): quasi-solid zone I, non-free fall II, sliding "
                                "layer III, sliding line AB and velocity profiles to one scale.")
         fields = pattern_fields(answers.pattern)

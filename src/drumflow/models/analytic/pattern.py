@@ -39,7 +39,7 @@ from typing import Literal, Mapping, Sequence
 
 import numpy as np
 
-from drumflow.core.numbers import STANDARD_GRAVITY_M_S2
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.analytic.three_zone.bed import (
     band_widths,
     check_geometry,

@@ -25,7 +25,8 @@ from functools import lru_cache
 import numpy as np
 
 from drumflow.case.materials import DEFAULT_I0, get_fluid, get_material
-from drumflow.core.numbers import STANDARD_GRAVITY_M_S2, froude_modified, rpm_to_rad_s, stokes_number
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
+from drumflow.core.numbers import froude_modified, rpm_to_rad_s, stokes_number
 
 #: 001's drum: 75 mm inner radius (sec. II A), 30 mm long.
 CHEN2024_DRUM_RADIUS_M = 0.075

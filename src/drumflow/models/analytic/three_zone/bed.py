@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from drumflow.core.numbers import STANDARD_GRAVITY_M_S2
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.analytic.scaling import segment_half_angle_rad
 from drumflow.models.analytic.three_zone.checks import deg, require_between, require_finite, require_positive
 

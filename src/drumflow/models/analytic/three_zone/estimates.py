@@ -19,7 +19,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drumflow.core.numbers import STANDARD_GRAVITY_M_S2
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.analytic.three_zone.bed import check_geometry, free_surface_tilt, solve_beta
 from drumflow.models.analytic.three_zone.checks import deg, require_between, require_finite, require_positive
 from drumflow.models.analytic.three_zone.free_surface import FreeSurface, build_surface, stream_speed

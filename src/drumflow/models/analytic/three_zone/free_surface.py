@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq
 
-from drumflow.core.numbers import STANDARD_GRAVITY_M_S2
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.models.analytic.three_zone.checks import deg
 from drumflow.models.analytic.three_zone.polygons import ARC_STEP_RAD, polygon_area
 
