@@ -7,6 +7,7 @@
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,11 +16,13 @@ from typing import Any
 from drumflow import __version__
 from drumflow.case import Case, load_case
 from drumflow.core.files import RunLog, atomic_write_text, clean_stale_temporaries, write_json, write_netcdf
-from drumflow.core.frames import DrumGeometry, ParticleFrames
-from drumflow.measure.measure import analyse_particles
-from drumflow.measure.measure import measure as measure_source
+from drumflow.measure.measure import analyse_source
+from drumflow.models.analytic.model import analytic_answers, analytic_metrics, regime_summary
 from drumflow.report.html import render_report
+from drumflow.report.measurement import write_measurement
 from drumflow.report.model_figures import draw as draw_figure
+from drumflow.report.pattern_figure import draw_pattern
+from drumflow.report.regime_map import draw_regime_map
 from drumflow.run.driver import run_model
 
 
@@ -106,20 +109,16 @@ def _with_run_options(case: Case, out, resume) -> Case:
 
 def _measure_result(result, case: Case, metrics: dict, log):
     """Add the measurement layer's metrics of the model output to ``metrics`` (the keys the model
-    did not give, or its ``measured_keys``); returns the measurement (particle frames) or None."""
+    did not give, or its ``measured_keys``); returns the measurement, or None."""
     if result.measurable is None:
         return None
-    measurement = None
-    if isinstance(result.measurable, ParticleFrames):
-        try:
-            measurement = analyse_particles(result.measurable, DrumGeometry.from_case(case), case=case)
-        except Exception as exc:  # the measurement is optional for the model; say why it is absent
-            log.info(f"{case.model.kind}: measurement of the snapshots failed ({type(exc).__name__}: {exc}); "
-                     "metrics from drumflow.measure left out")
-            return None
-        measured = measurement.metrics
-    else:
-        measured = measure_source(result.measurable, case=case, figures=False)
+    try:
+        measurement = analyse_source(result.measurable, case=case)
+    except Exception as exc:  # a finished run keeps its own metrics; the log says why the measured ones are absent
+        log.info(f"{case.model.kind}: measurement of the model output failed ({type(exc).__name__}: {exc}); "
+                 "metrics from drumflow.measure left out")
+        return None
+    measured = measurement.metrics
     keys = result.measured_keys
     for key, value in measured.items():
         if keys is not None and key not in keys:
@@ -150,9 +149,6 @@ def measure(source, out: str | Path | None = None, case: Case | str | Path | Non
     fields or end-view photographs; with ``out``, its result folder too (metrics.json, fields.nc,
     and with ``figures`` figures/*.png). ``options`` go to :func:`drumflow.measure.measure.analyse_source`
     (geometry, timestep_s, cell_m, kernel_width_m, image_circle); ``drumflow measure`` is the same call."""
-    from drumflow.measure.measure import analyse_source
-    from drumflow.report.measurement import write_measurement
-
     result = analyse_source(source, case=None if case is None else resolve(case), **options)
     if out is not None:
         write_measurement(result, out, figures=figures, dpi=dpi)
@@ -164,15 +160,9 @@ def regime(case: Case | str | Path | None = None, out: str | Path | None = None)
 
     With ``out``, also writes ``out/regime.json`` and the regime map ``out/regime_map.png``.
     """
-    import math
-
-    from drumflow.models.analytic.model import regime_summary
-
     case = resolve(case)
     answer = regime_summary(case)
     if out is not None:
-        from drumflow.report.regime_map import draw_regime_map
-
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         write_json(out / "regime.json", answer)
@@ -191,8 +181,6 @@ def pattern(case: Case | str | Path | None = None, out: str | Path | None = None
     ``out/pattern.png`` and ``out/metrics.json``. Raises ``ValueError`` with the reason when the
     pattern cannot be built for the case (e.g. a regime without a sliding layer).
     """
-    from drumflow.models.analytic.model import analytic_answers, analytic_metrics
-
     case = resolve(case)
     answers = analytic_answers(case)
     if answers.pattern is None:
@@ -200,8 +188,6 @@ def pattern(case: Case | str | Path | None = None, out: str | Path | None = None
     metrics = {"drumflow_version": __version__, "model": "analytic"}
     metrics.update(analytic_metrics(answers))
     if out is not None:
-        from drumflow.report.pattern_figure import draw_pattern
-
         out = Path(out)
         out.mkdir(parents=True, exist_ok=True)
         draw_pattern(answers.pattern, out / "pattern.png", dpi=case.output.dpi)
