@@ -156,3 +156,36 @@ def test_no_invalid_case_is_accepted(bad):
     with pytest.raises(CaseError) as info:
         build_case({section: {key: value}})
     assert f"{section}.{key}" in str(info.value)
+
+
+@pytest.mark.parametrize("field, value", [("operation.speed_rpm", math.inf), ("operation.speed_rpm", math.nan),
+                                          ("drum.radius_m", math.inf), ("operation.fill", math.nan),
+                                          ("material.mu_d", math.inf), ("operation.gravity_m_s2", -math.inf)])
+def test_a_non_finite_number_is_refused_with_its_field(field, value):
+    section, key = field.split(".")
+    with pytest.raises(CaseError, match=rf"^{field} = {value!r}: input should be a finite number"):
+        build_case({section: {key: value}})
+
+
+def _critical_rpm(radius_m, diameter_m, g=9.80665):
+    """The speed at which a grain on the wall centrifuges: omega^2 (R - d/2) = g."""
+    return math.sqrt(g / (radius_m - diameter_m / 2)) * 60 / (2 * math.pi)
+
+
+@pytest.mark.parametrize("kind", ["continuum", "dem"])
+def test_a_stepping_model_refuses_a_speed_past_twice_the_critical_before_any_work(kind):
+    d = get_material("glass").particle_diameter_m
+    bound = 2 * _critical_rpm(0.075, d)
+    assert build_case({"model": {"kind": kind}, "operation": {"speed_rpm": 0.999 * bound}})
+    with pytest.raises(CaseError) as info:
+        build_case({"model": {"kind": kind}, "operation": {"speed_rpm": 1.001 * bound}})
+    message = str(info.value)
+    assert "\n" not in message and message.startswith("operation.speed_rpm = ")
+    assert "far past centrifuging" in message and f"{bound:.4g} rpm" in message and kind in message
+
+
+def test_the_analytic_model_takes_any_finite_speed_and_calls_it_centrifuging():
+    from drumflow.models.analytic.model import regime_summary
+
+    case = build_case({"operation": {"speed_rpm": 10 * _critical_rpm(0.075, 0.002)}})
+    assert regime_summary(case)["regime"] == "centrifuging"

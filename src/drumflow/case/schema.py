@@ -16,26 +16,35 @@ closest library names.
 
 from __future__ import annotations
 
+import copy
 import difflib
 import math
 import tomllib
 from pathlib import Path
 from typing import Any, Literal
 
+import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from drumflow.case import materials as lib
 from drumflow.case.continuum import ContinuumSettings  # lazy packages: no numba import
 from drumflow.case.dem import DemSettings
+from drumflow.core.constants import STANDARD_GRAVITY_M_S2
+from drumflow.core.numbers import critical_speed_rpm
 from drumflow.core.registry import model_kinds
-
-
 
 #: the densest packing of equal spheres, pi / (3 sqrt 2) (Kepler; Hales 2005)
 DENSEST_PACKING = math.pi / (3.0 * math.sqrt(2.0))
 #: largest particle diameter as a fraction of the drum diameter
 MAX_PARTICLE_TO_DRUM_DIAMETER = 0.1
-STANDARD_GRAVITY = 9.80665
+#: the models that step in time, and the fastest drum they run, as a multiple of the critical speed
+#: sqrt(g / (R - d/2)) at which a grain on the wall centrifuges (Fr = omega^2 R / g = 1 for small
+#: grains): at twice it (Fr = 4) gravity is a quarter of the wall's centripetal acceleration and the
+#: whole charge rides on the wall up to fills of 15/16 (Juarez, Chen & Lueptow 2011: the charge's
+#: critical speed grows as (1 - fill)^(-1/4)) -- there is no flow left to step, only a ring to turn.
+#: The analytic model classifies any speed (``centrifuging`` is one of its regimes).
+STEPPING_MODEL_KINDS = ("continuum", "dem")
+MAX_SPEED_OVER_CRITICAL = 2.0
 
 
 class CaseError(ValueError):
@@ -43,7 +52,7 @@ class CaseError(ValueError):
 
 
 class _Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", validate_default=True)
+    model_config = ConfigDict(extra="forbid", validate_default=True, allow_inf_nan=False)
 
 
 class Drum(_Section):
@@ -155,7 +164,7 @@ class Operation(_Section):
 
     speed_rpm: float = Field(10.0, gt=0, description="rotation speed [rpm], counter-clockwise seen from +z")
     fill: float = Field(0.25, gt=0, lt=1, description="bulk fill degree at rest (000 kappa, 003 J), in (0, 1)")
-    gravity_m_s2: float = Field(STANDARD_GRAVITY, gt=0, description="gravitational acceleration [m/s2]")
+    gravity_m_s2: float = Field(STANDARD_GRAVITY_M_S2, gt=0, description="gravitational acceleration [m/s2]")
 
     @property
     def omega_rad_s(self) -> float:
@@ -258,7 +267,26 @@ class Case(_Section):
                     f"model.analytic.sections[{i}].radius_m = {section.radius_m!r}: must be below "
                     f"drum.radius_m = {self.drum.radius_m!r}"
                 )
+        self._speed_a_stepping_model_can_run()
         return self
+
+    def _speed_a_stepping_model_can_run(self) -> None:
+        """Refuse, before any step, a speed far past centrifuging for the models that step in time
+        (:data:`MAX_SPEED_OVER_CRITICAL`)."""
+        if self.model.kind not in STEPPING_MODEL_KINDS:
+            return
+        op, radius_m = self.operation, self.drum.radius_m
+        max_rpm = MAX_SPEED_OVER_CRITICAL * critical_speed_rpm(radius_m, op.gravity_m_s2,
+                                                               self.material.particle_diameter_m)
+        if op.speed_rpm > max_rpm:
+            froude = op.omega_rad_s**2 * radius_m / op.gravity_m_s2
+            raise ValueError(
+                f"operation.speed_rpm = {op.speed_rpm!r}: far past centrifuging (Fr = omega^2 R / g = "
+                f"{froude:.3g}); the {self.model.kind} model runs up to {MAX_SPEED_OVER_CRITICAL:g} times "
+                f"the critical speed sqrt(g / (R - d/2)), {max_rpm:.4g} rpm for drum.radius_m = {radius_m!r}: "
+                "beyond it the charge rides on the wall and there is no flow to step (the analytic "
+                "model classifies it: drumflow regime)"
+            )
 
     # ------------------------------------------------------------------ conversions
     def to_dict(self) -> dict[str, Any]:
@@ -267,8 +295,6 @@ class Case(_Section):
 
     def to_toml(self) -> str:
         """The resolved case as TOML text; :func:`load_case_text` of it gives this case back."""
-        import tomli_w
-
         header = "# drumflow case, resolved: every default filled in (SI units; angles in deg, speed in rpm)\n"
         return header + tomli_w.dumps(self.to_dict())
 
@@ -382,6 +408,4 @@ def load_case(path: str | Path | None = None) -> Case:
 
 def default_case() -> Case:
     """The built-in default case (:data:`DEFAULT_CASE`)."""
-    import copy
-
     return build_case(copy.deepcopy(DEFAULT_CASE))
