@@ -155,7 +155,7 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_continues_the_trajectory(tmp_path
 
     def interrupted(self, nsteps):
         original(self, nsteps)
-        if self.time > 0.03:  # after the fill: Ctrl-C in the time loop
+        if self.config.omega_rad_s != 0.0:  # the drum turns: the time loop, not the settling
             calls["n"] += 1
             if calls["n"] == 2:  # Ctrl-C while the compiled stepper runs: the loop stops after the chunk
                 os.kill(os.getpid(), signal.SIGINT)
