@@ -138,3 +138,86 @@ def test_a_killed_worker_does_not_lose_points(tmp_path):
     remaining = [p for p in sweep.points if (tmp_path / "points" / p.point_id / "status.json").is_file()]
     assert len(remaining) == 12
     assert result.counts == {"complete": 12}
+
+
+def _statuses(folder):
+    return {p.parent.name: json.loads(p.read_text()) for p in (folder / "points").glob("*/status.json")}
+
+
+def test_ctrl_c_keeps_the_finished_points_and_a_rerun_does_the_others(tmp_path):
+    """Ctrl-C at a terminal reaches the sweep and its worker processes at once: the points finished
+    by then stay finished, none is recorded as failed (today: 'ConnectionPool is closed'), and the
+    same sweep run again does only the points not done."""
+    import psutil
+
+    from drumflow.sweep import SweepInterrupted
+
+    spec = _spec([{"field": "operation.speed_rpm", "linear": {"start": 4, "stop": 26, "num": 12}}],
+                 execution={"mode": "runs", "point_figures": True})
+    sweep = sweep_from_data(spec)
+    sent = []
+
+    def ctrl_c_after_the_first_point():
+        deadline = time.time() + 120
+        while time.time() < deadline and not list((tmp_path / "points").glob("*/status.json")):
+            time.sleep(0.02)
+        sent.append(len(_statuses(tmp_path)))
+        for child in psutil.Process().children(recursive=True):  # the workers, as a terminal would
+            child.send_signal(signal.SIGINT)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    interrupter = threading.Thread(target=ctrl_c_after_the_first_point, daemon=True)
+    interrupter.start()
+    with pytest.raises(SweepInterrupted, match=r"sweep interrupted: \d+ of 12 points finished"):
+        run_sweep(sweep, tmp_path, workers=2, progress=False)
+    interrupter.join(timeout=5)
+    assert sent and sent[0] < 12, "the sweep had finished before Ctrl-C"
+    finished = _statuses(tmp_path)
+    assert finished and len(finished) < 12
+    assert {r["status"] for r in finished.values()} == {"complete"}, finished
+    written = {pid: (tmp_path / "points" / pid / "status.json").stat().st_mtime_ns for pid in finished}
+    table = (tmp_path / "sweep.csv").read_text()
+    assert "ConnectionPool" not in table and "failed" not in table
+    assert table.count("not_done") == 12 - len(finished)
+
+    again = run_sweep(sweep, tmp_path, workers=2, progress=False)
+    assert again.points_run == 12 - len(finished) and again.counts == {"complete": 12}
+    for pid, mtime in written.items():  # the finished points were not run again
+        assert (tmp_path / "points" / pid / "status.json").stat().st_mtime_ns == mtime
+    assert not [p for p in tmp_path.rglob("*") if ".tmp-" in p.name]
+
+
+def test_a_point_does_not_use_the_cluster_inside_its_run(tmp_path, monkeypatch):
+    """Inside a point Dask's scheduler is the synchronous one: xarray's NetCDF write takes a local
+    lock, not a distributed one through a scheduler that may be shutting down."""
+    from dask.distributed import Client, LocalCluster
+    from xarray.backends.locks import get_dask_scheduler
+
+    from drumflow import api
+    from drumflow.sweep.execute import read_status, run_point
+    from drumflow.sweep.spec import Point
+
+    seen = []
+
+    def fake_run(case, out):
+        seen.append(get_dask_scheduler())
+        return api.RunOutput(out, {"model": "analytic"})
+
+    monkeypatch.setattr(api, "run", fake_run)
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        with Client(cluster) as client:
+            outside = client.submit(get_dask_scheduler, pure=False).result()
+            record = client.submit(run_point, {}, Point(0, {}, None), str(tmp_path / "p"), False).result()
+    assert outside == "distributed" and seen == ["threaded"]
+    assert record["status"] == "complete" and read_status(tmp_path / "p") == record
+
+
+def test_a_status_file_that_is_not_a_finished_record_is_not_done(tmp_path):
+    from drumflow.sweep.execute import read_status
+
+    (tmp_path / "status.json").write_text('{"status": "running"}')
+    assert read_status(tmp_path) is None
+    (tmp_path / "status.json").write_text('{"status": "comp')  # a torn file of another writer
+    assert read_status(tmp_path) is None
+    (tmp_path / "status.json").write_text('{"status": "failed", "message": "invalid case: x"}')
+    assert read_status(tmp_path)["status"] == "failed"

@@ -3,12 +3,16 @@ model, one vectorised batch), gathered into one table and the figures a user loo
 
 Output folder::
 
-    sweep.toml       the sweep file as read
-    points/<id>/     each point's result folder (runs mode) with its status.json
-    sweep.csv        one row per point: status, axis values, metrics, message
+    sweep.json       the sweep as read: its spec and the base case data
+    points/<id>/     each point's result folder (runs mode) with its status.json, written last
+    sweep.csv        one row per point: status (complete, failed, not_done), axis values, metrics, message
     sweep.nc         the same as an xarray dataset, axes as dimensions for factorial designs
     figures/         metrics against each axis; the regime map
     sweep_state.json the spec's hash and the completed state (a rerun of a finished sweep does nothing)
+
+A point's status comes from its own folder (:mod:`drumflow.sweep.execute`): a rerun of the same sweep
+into the same folder runs the points without a finished ``status.json`` -- never run, or stopped by
+Ctrl-C -- and keeps the others. An interrupted point is never recorded as failed.
 """
 
 from __future__ import annotations
@@ -20,12 +24,19 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from drumflow.core.files import atomic_write_text, write_json
+from drumflow.case import build_case
+from drumflow.core.files import atomic_write_text, clean_stale_temporaries, write_json
+from drumflow.sweep import execute, gather
+from drumflow.sweep.execute import BATCH_MODELS, NOT_DONE
 from drumflow.sweep.spec import Sweep, SweepSpec, load_sweep, sweep_from_data
 
-__all__ = ["Sweep", "SweepOutput", "SweepSpec", "load_sweep", "run_sweep", "sweep_from_data"]
+__all__ = ["BATCH_MODELS", "Sweep", "SweepInterrupted", "SweepOutput", "SweepSpec", "load_sweep", "run_sweep",
+           "sweep_from_data"]
 
-BATCH_MODELS = ("analytic",)
+
+class SweepInterrupted(KeyboardInterrupt):
+    """Ctrl-C stopped a sweep: the finished points are kept, the others run on the next run of the
+    same sweep; the message says how many of each."""
 
 
 @dataclass(frozen=True)
@@ -41,15 +52,17 @@ class SweepOutput:
         return {k: int(v) for k, v in self.frame["status"].value_counts().items()}
 
 
+def _sweep_data(sweep: Sweep) -> dict[str, Any]:
+    return {"spec": sweep.spec.model_dump(mode="json"), "base": sweep.base_data}
+
+
 def _spec_hash(sweep: Sweep) -> str:
-    text = json.dumps({"spec": sweep.spec.model_dump(mode="json"), "base": sweep.base_data}, sort_keys=True, default=str)
+    text = json.dumps(_sweep_data(sweep), sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
 
 
 def choose_mode(sweep: Sweep) -> str:
     """``runs`` or ``batch`` for a sweep (see :class:`drumflow.sweep.spec.Execution`)."""
-    from drumflow.case import build_case
-
     mode = sweep.spec.execution.mode
     kind = build_case(sweep.base_data).model.kind
     if mode == "batch" and kind not in BATCH_MODELS:
@@ -60,6 +73,21 @@ def choose_mode(sweep: Sweep) -> str:
     return mode
 
 
+def point_records(sweep: Sweep, out: Path, not_done: dict[str, str] | None = None) -> dict[str, dict[str, Any]]:
+    """Every point's record, read from its own folder: its ``status.json`` when it finished, else
+    ``not_done`` with the reason when one is known (``not_done`` maps point ids to reasons)."""
+    not_done = not_done or {}
+    records: dict[str, dict[str, Any]] = {}
+    for point in sweep.points:
+        status = execute.read_status(execute.point_directory(out, point))
+        if status is None:
+            reason = not_done.get(point.point_id, "not run yet")
+            status = {"point": point.point_id, "status": NOT_DONE, "message": f"not done ({reason}); "
+                      "runs on the next run of the sweep"}
+        records[point.point_id] = status
+    return records
+
+
 def run_sweep(
     sweep: Sweep | str | Path,
     out: str | Path,
@@ -68,16 +96,19 @@ def run_sweep(
     progress: bool = True,
     retry_failed: bool = False,
 ) -> SweepOutput:
-    """Run (or resume) a sweep into ``out`` and gather its table and figures."""
-    from drumflow.case import build_case
-    from drumflow.sweep import execute, figures, gather
+    """Run (or resume) a sweep into ``out`` and gather its table and figures.
 
+    Runs mode: the points with a finished ``status.json`` in their folder are kept (those that
+    failed run again with ``retry_failed``), the others run. Ctrl-C raises :class:`SweepInterrupted`
+    after the table of the points finished so far is written.
+    """
     start = time.perf_counter()
     if not isinstance(sweep, Sweep):
-        source = Path(sweep)
-        sweep = load_sweep(source)
+        sweep = load_sweep(Path(sweep))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
+    for folder in (out, out / "figures"):  # what a killed earlier run of this sweep left
+        clean_stale_temporaries(folder, recursive=False)
     mode = choose_mode(sweep)
     digest = _spec_hash(sweep)
     state_path = out / "sweep_state.json"
@@ -86,48 +117,61 @@ def run_sweep(
         raise ValueError(
             f"{out}: holds a different sweep (hash {state.get('hash')}, this one {digest}); choose another --out"
         )
-    atomic_write_text(out / "sweep.json", json.dumps({"spec": sweep.spec.model_dump(mode="json"), "base": sweep.base_data}, indent=2, default=str) + "\n")
+    atomic_write_text(out / "sweep.json", json.dumps(_sweep_data(sweep), indent=2, default=str) + "\n")
 
-    points_run = 0
-    records: dict[str, dict[str, Any]] = {}
     if mode == "batch":
         if state.get("complete") and state.get("mode") == "batch" and (out / "sweep.csv").is_file():
-            import pandas as pd
-
-            frame = pd.read_csv(out / "sweep.csv", keep_default_na=False, na_values=[""])
+            frame = gather.read_table(out / "sweep.csv")
             return SweepOutput(out, frame, mode, 0, time.perf_counter() - start)
-        for record in execute.run_batch(sweep):
-            records[record["point"]] = record
+        records = {record["point"]: record for record in execute.run_batch(sweep)}
         points_run = len(sweep.points)
     else:
-        todo = []
-        for point in sweep.points:
-            status = execute.read_status(execute.point_directory(out, point))
-            if status is not None and (status.get("status") == "complete" or not retry_failed):
-                records[point.point_id] = status
-            else:
-                todo.append(point)
-        points_run = len(todo)
-        if todo:
-            bar, task = _progress(progress, len(sweep.points), len(sweep.points) - len(todo))
-            try:
-                done = execute.run_points(
-                    sweep, out, todo, scheduler=scheduler, workers=workers,
-                    on_done=(lambda r: bar.advance(task)) if bar is not None else None,
-                )
-            finally:
-                if bar is not None:
-                    bar.stop()
-            for record in done:
-                records[record["point"]] = record
+        records, points_run = _run_the_points_not_done(sweep, out, scheduler, workers, progress, retry_failed,
+                                                      state_path, digest)
     frame = gather.write_tables(sweep, records, out)
-    fig_dir = out / "figures"
-    base_case = build_case(sweep.base_data)
-    figures.metrics_against_axes(frame, sweep.fields, fig_dir)
-    figures.regime_map(frame, base_case, fig_dir)
+    _figures(sweep, frame, out / "figures")
     write_json(state_path, {"hash": digest, "mode": mode, "points": len(sweep.points),
-                            "complete": bool((frame["status"] != "missing").all())})
+                            "complete": bool((frame["status"] != NOT_DONE).all())})
     return SweepOutput(out, frame, mode, points_run, time.perf_counter() - start)
+
+
+def _run_the_points_not_done(sweep: Sweep, out: Path, scheduler, workers, progress: bool, retry_failed: bool,
+                             state_path: Path, digest: str) -> tuple[dict[str, dict[str, Any]], int]:
+    """Runs mode: run the points without a finished status (and the failed ones with
+    ``retry_failed``); the records are then read from the points' folders."""
+    records = point_records(sweep, out)
+    again = (NOT_DONE, "failed") if retry_failed else (NOT_DONE,)
+    todo = [p for p in sweep.points if records[p.point_id]["status"] in again]
+    not_done: dict[str, str] = {}
+    if todo:
+        bar, task = _progress(progress, len(sweep.points), len(sweep.points) - len(todo))
+        try:
+            not_done = execute.run_points(
+                sweep, out, todo, scheduler=scheduler, workers=workers,
+                on_done=(lambda r: bar.advance(task)) if bar is not None else None,
+            )
+        except KeyboardInterrupt:
+            records = point_records(sweep, out, {p.point_id: "interrupted" for p in todo})
+            frame = gather.write_tables(sweep, records, out)
+            write_json(state_path, {"hash": digest, "mode": "runs", "points": len(sweep.points), "complete": False})
+            left = int((frame["status"] == NOT_DONE).sum())
+            raise SweepInterrupted(
+                f"sweep interrupted: {len(sweep.points) - left} of {len(sweep.points)} points finished and kept, "
+                f"{left} not done; the same command runs them (table so far: {out / 'sweep.csv'})"
+            ) from None
+        finally:
+            if bar is not None:
+                bar.stop()
+    return point_records(sweep, out, not_done), len(todo)
+
+
+def _figures(sweep: Sweep, frame, directory: Path) -> None:
+    """The sweep's figures; imported here, as they pull in matplotlib, which the command line's
+    other commands (``drumflow --help``, ``drumflow regime``) do not need."""
+    from drumflow.sweep import figures
+
+    figures.metrics_against_axes(frame, sweep.fields, directory)
+    figures.regime_map(frame, build_case(sweep.base_data), directory)
 
 
 def _progress(enabled: bool, total: int, completed: int):

@@ -56,6 +56,8 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from drumflow.case import CaseError, build_case, case_error_from, read_toml
 from drumflow.core.files import atomic_write_text, write_json
+from drumflow.sweep.evaluate import CaseEvaluator
+from drumflow.sweep.execute import BATCH_MODELS
 from drumflow.sweep.spec import apply_overrides, base_case_data
 
 PENALTY = 1e12
@@ -212,9 +214,6 @@ def calibrate(source: str | Path | dict, out: str | Path, scheduler: str | None 
     ``out/calibrated_case.toml`` and ``out/figures/``."""
     from scipy.optimize import differential_evolution
 
-    from drumflow.sweep import BATCH_MODELS
-    from drumflow.sweep.evaluate import CaseEvaluator
-
     if isinstance(source, dict):
         spec, base, targets = spec_from_data(source, directory or Path("."))
     else:
@@ -293,6 +292,8 @@ def _finite(value) -> float | None:
 
 
 def _figures(calibration: CalibrationResult, directory: Path) -> None:
+    """The targets beside the calibrated model, and the convergence; imported here, as the figure
+    plumbing pulls in matplotlib, which the command line's other commands do not need."""
     from drumflow.report.figures import new_figure, save_figure
 
     rows = calibration.targets

@@ -12,6 +12,8 @@ from pathlib import Path
 from typing import Any
 
 from drumflow.case import CaseError, build_case
+from drumflow.models.analytic.batch import evaluate_batch
+from drumflow.sweep.execute import open_client, run_point
 from drumflow.sweep.spec import Point
 
 
@@ -32,17 +34,8 @@ class CaseEvaluator:
 
     def __enter__(self) -> "CaseEvaluator":
         if self.mode == "runs":
-            from dask.distributed import Client, LocalCluster
-
-            if self.scheduler is not None:
-                self._client = Client(self.scheduler)
-            else:
-                self._cluster = LocalCluster(
-                    n_workers=self.workers or max(1, (os.cpu_count() or 1) // self.threads),
-                    threads_per_worker=self.threads, processes=True, dashboard_address=None,
-                    env={"NUMBA_NUM_THREADS": str(self.threads), "MPLBACKEND": "Agg"},
-                )
-                self._client = Client(self._cluster)
+            n_workers = self.workers or max(1, (os.cpu_count() or 1) // self.threads)
+            self._client, self._cluster = open_client(self.scheduler, n_workers, self.threads)
         return self
 
     def __exit__(self, *exc) -> None:
@@ -55,8 +48,6 @@ class CaseEvaluator:
         start = self.evaluations
         self.evaluations += len(case_data)
         if self.mode == "batch":
-            from drumflow.models.analytic.batch import evaluate_batch
-
             results: list[dict[str, Any] | None] = [None] * len(case_data)
             cases, where = [], []
             for i, data in enumerate(case_data):
@@ -68,8 +59,6 @@ class CaseEvaluator:
             for i, metrics in zip(where, evaluate_batch(cases)):
                 results[i] = metrics
             return results
-        from drumflow.sweep.execute import run_point
-
         futures = []
         for i, data in enumerate(case_data):
             point = Point(start + i, {}, None)

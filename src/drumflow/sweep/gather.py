@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 from drumflow.core.files import atomic_path, write_netcdf
+from drumflow.sweep.execute import NOT_DONE
 from drumflow.sweep.spec import Sweep
 
 
@@ -28,19 +29,29 @@ def flatten_metrics(metrics: dict[str, Any], prefix: str = "") -> dict[str, Any]
     return flat
 
 
+def _pandas():
+    """pandas, imported when a table is made or read (it is slow to import)."""
+    import pandas
+
+    return pandas
+
+
+def read_table(path: Path):
+    """``sweep.csv`` as written by :func:`write_tables` (empty cells as NaN, text kept as text)."""
+    return _pandas().read_csv(path, keep_default_na=False, na_values=[""])
+
+
 def table(sweep: Sweep, records: dict[str, dict[str, Any]]):
     """A pandas DataFrame, one row per point in point order."""
-    import pandas as pd
-
     rows = []
     for point in sweep.points:
-        record = records.get(point.point_id, {"status": "missing"})
-        row: dict[str, Any] = {"point": point.point_id, "status": record.get("status", "missing")}
+        record = records.get(point.point_id, {"status": NOT_DONE})
+        row: dict[str, Any] = {"point": point.point_id, "status": record.get("status", NOT_DONE)}
         row.update(point.overrides)
         row.update(flatten_metrics(record.get("metrics", {})))
         row["message"] = record.get("message", "")
         rows.append(row)
-    return pd.DataFrame(rows)
+    return _pandas().DataFrame(rows)
 
 
 def _var_name(field: str) -> str:

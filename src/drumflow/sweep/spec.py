@@ -41,7 +41,7 @@ from typing import Any, Literal
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
-from drumflow.case import CaseError, case_error_from, read_toml
+from drumflow.case import CaseError, build_case, case_error_from, read_toml
 
 
 class _Strict(BaseModel):
@@ -249,8 +249,6 @@ def sweep_from_data(raw: dict[str, Any], directory: Path = Path(".")) -> Sweep:
     except ValidationError as exc:
         raise CaseError("sweep: " + str(case_error_from(exc))) from None
     base_data = base_case_data(spec.base_case, spec.base, directory)
-    from drumflow.case import build_case
-
     build_case(base_data)  # the base itself must be a valid case
     dims, points = expand_points(spec)
     # a swept field must exist in the schema: check on the first point, naming the field
