@@ -113,6 +113,13 @@ def test_pattern_with_given_inputs_writes_figure_and_metrics(tmp_path):
         (["regime", "--radius", "0"], "drum.radius_m = 0"),
         (["pattern", "--section", "0.05,0.01"], "expected R03,H,ALPHA3"),
         (["run", "no-such-case.toml"], "not found"),
+        (["regime", "--rpm", "inf"], "operation.speed_rpm = inf: input should be a finite number"),
+        (["regime", "--rpm", "nan"], "operation.speed_rpm = nan: input should be a finite number"),
+        (["regime", "--radius", "-inf"], "drum.radius_m = -inf"),
+        (["regime", "--rpm", "fast"], "Invalid value for '--rpm'"),
+        (["regime", "--no-such-option"], "No such option: --no-such-option"),
+        (["sweep"], "Missing argument"),
+        (["no-such-command"], "No such command 'no-such-command'"),
     ],
 )
 def test_bad_input_exits_non_zero_with_one_line(args, needle):
@@ -120,7 +127,50 @@ def test_bad_input_exits_non_zero_with_one_line(args, needle):
     assert proc.returncode == 2
     assert proc.stdout == ""
     lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and needle in lines[0], proc.stderr
+    assert len(lines) == 1 and lines[0].startswith("drumflow: error: ") and needle in lines[0], proc.stderr
+
+
+def _one_error_line(result, code=2):
+    """The CliRunner result failed with ``code`` and printed one line, no traceback."""
+    assert result.exit_code == code, result.output
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("drumflow: error: "), result.output
+    assert "Traceback" not in result.output
+    return lines[0]
+
+
+@pytest.mark.parametrize("text, needle", [
+    ('[operation]\nfill = "half"\n', "operation.fill = 'half': input should be a valid number"),
+    ('[drum]\nradius_m = -0.1\n', "drum.radius_m = -0.1: input should be greater than 0"),
+    ('[operation\nspeed_rpm = 10\n', "not valid TOML"),
+    ('[model]\nkind = "dem"\n[operation]\nspeed_rpm = 900\n', "far past centrifuging"),
+    ('[model]\nkind = "continuum"\n[operation]\nspeed_rpm = 300\n', "far past centrifuging"),
+])
+@pytest.mark.parametrize("command", ["run", "check"])
+def test_a_bad_case_file_is_one_line_before_any_work(tmp_path, text, needle, command):
+    case = tmp_path / "case.toml"
+    case.write_text(text)
+    out = tmp_path / "r"
+    args = [command, str(case)] + (["--out", str(out)] if command == "run" else [])
+    assert needle in _one_error_line(runner.invoke(app, args))
+    assert not out.exists()  # refused before any work: no result folder
+
+
+def test_a_speed_past_centrifuging_is_refused_for_dem_with_the_reason_and_classified_by_regime(tmp_path):
+    case = tmp_path / "fast.toml"
+    case.write_text('[model]\nkind = "dem"\n[operation]\nspeed_rpm = 900\n')
+    line = _one_error_line(runner.invoke(app, ["run", str(case), "--out", str(tmp_path / "r")]))
+    assert "Fr = omega^2 R / g = 67.9" in line and "2 times the critical speed" in line and "dem model" in line
+    answer = runner.invoke(app, ["regime", "--case", str(case), "--json"])
+    assert answer.exit_code == 0, answer.output
+    assert json.loads(answer.output)["regime"] == "centrifuging"
+
+
+def test_a_result_folder_that_cannot_be_written_is_one_line(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    line = _one_error_line(runner.invoke(app, ["regime", "--out", str(blocker / "sub")]))
+    assert str(blocker) in line
 
 
 def test_case_reference_in_readme_is_current():

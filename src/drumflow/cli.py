@@ -1,32 +1,100 @@
 """The ``drumflow`` command: a thin layer over :mod:`drumflow.api`.
 
 Every command builds a :class:`drumflow.case.Case` (from a case file, options, or both), so the
-command line and the Python API validate and compute along the same path. Bad input exits with
-status 2 and one line on stderr naming the field, the value and what is allowed.
+command line and the Python API validate and compute along the same path.
+
+Every error a user can cause is one line on stderr, ``drumflow: error: ...``, with no traceback:
+bad input (a case value, an option that is not a number, a missing file) exits with status 2
+naming the field, the value and what is allowed; a run stopped by its guard exits with 1; Ctrl-C
+exits with 130 and says what was kept. Only the heavy optional libraries a command needs (rich for
+the tables) are imported inside it, so that ``drumflow --help`` and ``drumflow regime`` stay quick.
 """
 
 from __future__ import annotations
 
+import functools
 import json
 import sys
 from pathlib import Path
 from typing import Any, Optional
 
 import typer
+from typer.core import TyperGroup
 
-from drumflow.case import CaseError
+try:  # typer >= 0.2x carries its own copy of click; its usage errors derive from TyperException
+    from typer import TyperException as UsageError
+except ImportError:  # pragma: no cover - typer over click
+    from click import ClickException as UsageError
+
+from drumflow import api
+from drumflow.case import CaseError, build_case, load_case, read_toml
+from drumflow.case.reference import case_reference_markdown
+from drumflow.core.result import RunStopped
+from drumflow.measure.command import measure_command
+from drumflow.sweep import SweepInterrupted, run_sweep
+from drumflow.sweep.calibrate import calibrate as run_calibration
+
+#: exit status of bad input, of a run its guard stopped, and of Ctrl-C (128 + SIGINT)
+INPUT_ERROR, RUN_STOPPED, INTERRUPTED = 2, 1, 130
+
+
+def _error_line(message: str) -> str:
+    """``drumflow: error: <message>`` on one line (a multi-line message is joined)."""
+    return "drumflow: error: " + " ".join(part.strip() for part in str(message).splitlines() if part.strip())
+
+
+def _fail(message: str, code: int = INPUT_ERROR) -> None:
+    typer.echo(_error_line(message), err=True)
+    raise typer.Exit(code)
+
+
+def _os_error_text(exc: OSError) -> str:
+    """``<file>: <reason>`` of an :class:`OSError` (the message alone when it names no file)."""
+    if exc.filename is not None and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    return str(exc)
+
+
+class _OneLineErrors(TyperGroup):
+    """The command group with every error a user can cause on one line and no traceback: click's
+    usage errors (an option that is not a number, a missing argument), input errors that escape a
+    command, a file that cannot be read or written, and Ctrl-C."""
+
+    def invoke(self, ctx: typer.Context) -> Any:
+        try:
+            return super().invoke(ctx)
+        except CaseError as exc:
+            _fail(str(exc))
+        except RunStopped as exc:
+            _fail(str(exc), code=RUN_STOPPED)
+        except OSError as exc:  # a missing checkpoint or file, a folder that cannot be written
+            _fail(_os_error_text(exc))
+        except KeyboardInterrupt as exc:  # the run loop and the sweep say what they kept
+            _fail(str(exc) or "interrupted", code=INTERRUPTED)
+
+    def main(self, *args: Any, standalone_mode: bool = True, **kwargs: Any) -> Any:
+        if not standalone_mode:
+            return super().main(*args, standalone_mode=False, **kwargs)
+        try:
+            code = super().main(*args, standalone_mode=False, **kwargs)
+        except UsageError as exc:  # an option that is not a number, a missing argument, no command
+            context = getattr(exc, "ctx", None)
+            hint = f" (see: {context.command_path} --help)" if context is not None else ""
+            typer.echo(_error_line(exc.format_message() + hint), err=True)
+            sys.exit(getattr(exc, "exit_code", INPUT_ERROR))
+        except typer.Abort:
+            typer.echo(_error_line("aborted"), err=True)
+            sys.exit(INTERRUPTED)
+        sys.exit(code if isinstance(code, int) else 0)
+
 
 app = typer.Typer(
+    cls=_OneLineErrors,
     add_completion=False,
     no_args_is_help=False,
     help="Predict and measure granular flow in rotating drums.",
     pretty_exceptions_enable=False,
 )
-
-
-def _fail(message: str, code: int = 2) -> None:
-    typer.echo(f"drumflow: error: {message}", err=True)
-    raise typer.Exit(code)
 
 
 def _case_from_options(
@@ -39,10 +107,11 @@ def _case_from_options(
     diameter: Optional[float],
     wall_friction: Optional[float],
     extra_analytic: dict[str, Any] | None = None,
+    analytic: bool = False,
 ):
-    """A case: the case file (or the default), with the options given on the line laid over it."""
-    from drumflow.case import build_case, read_toml
-
+    """A case: the case file (or the default), with the options given on the line laid over it;
+    with ``analytic``, on the analytic model whatever the file names (``regime`` and ``pattern``
+    answer with it)."""
     data: dict[str, Any] = {} if case_path is None else read_toml(case_path)
 
     def put(section: str, key: str, value: Any) -> None:
@@ -62,6 +131,8 @@ def _case_from_options(
     put("material", "wall_friction", wall_friction)
     if extra_analytic:
         data.setdefault("model", {}).setdefault("analytic", {}).update(extra_analytic)
+    if analytic:
+        data.setdefault("model", {})["kind"] = "analytic"
     return build_case(data)
 
 
@@ -82,23 +153,24 @@ def run(
     resume: bool = typer.Option(False, "--resume", help="continue from the last checkpoint in the result folder"),
 ) -> None:
     """Run a case on its model and write the result folder."""
-    from drumflow import api
-
     try:
         resolved = api.resolve(case)
         if resume:
             resolved = with_resume(resolved)
     except CaseError as exc:
         _fail(str(exc))
-    from drumflow.models.dem.fill import FillError
-    from drumflow.core.result import RunStopped
-
     try:
         output = api.run(resolved, out)
-    except FillError as exc:  # the charge cannot be placed: an input problem, found at set-up
+    except FileNotFoundError as exc:  # --resume without a checkpoint (CheckpointMissing), a missing file
+        _fail(_os_error_text(exc) if exc.filename else str(exc))
+    except ValueError as exc:
+        # an input problem found at set-up, e.g. the DEM's FillError (the charge cannot be placed): a
+        # ValueError, caught as one, since naming it would import the DEM package (Numba) for every command
         _fail(str(exc))
     except RunStopped as exc:
-        _fail(str(exc), code=1)
+        _fail(str(exc), code=RUN_STOPPED)
+    except KeyboardInterrupt as exc:  # Ctrl-C or SIGTERM: the loop kept a checkpoint and says where
+        _fail(str(exc) or "interrupted before the first checkpoint", code=INTERRUPTED)
     metrics = output.metrics
     typer.echo(f"model {metrics['model']}: regime {metrics.get('regime', '?')}", err=False)
     for key in ("angle_of_repose_deg", "flowing_depth_m", "surface_velocity_max_m_s"):
@@ -129,11 +201,13 @@ def regime(
     as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table"),
     out: Optional[Path] = typer.Option(None, "--out", help="folder for regime.json and regime_map.png"),
 ) -> None:
-    """The flow regime and dimensionless groups of a drum (Mellmann 2001 bands)."""
-    from drumflow import api
+    """The flow regime and dimensionless groups of a drum (Mellmann 2001 bands), at any speed.
 
+    The answer is the analytic model's whatever model the case file names, so a speed the stepping
+    models refuse (far past centrifuging) is classified here."""
     try:
-        resolved = _case_from_options(case, radius, rpm, fill, material, fluid, diameter, wall_friction)
+        resolved = _case_from_options(case, radius, rpm, fill, material, fluid, diameter, wall_friction,
+                                      analytic=True)
     except CaseError as exc:
         _fail(str(exc))
     answer = api.regime(resolved, out=out)
@@ -173,9 +247,7 @@ def pattern(
     as_json: bool = typer.Option(False, "--json", help="print JSON instead of a table"),
     out: Path = typer.Option(Path("drumflow-pattern"), "--out", help="folder for pattern.png and metrics.json"),
 ) -> None:
-    """The three-zone flow pattern of seed 000: zones, sliding line, velocity profiles."""
-    from drumflow import api
-
+    """The three-zone flow pattern of Naumenko (2017): zones, sliding line, velocity profiles."""
     extra: dict[str, Any] = {}
     try:
         if alpha_l is not None:
@@ -183,7 +255,7 @@ def pattern(
         if section:
             extra["sections"] = [_parse_section(s) for s in section]
         resolved = _case_from_options(
-            case, radius, rpm, fill, material, fluid, diameter, wall_friction, extra_analytic=extra
+            case, radius, rpm, fill, material, fluid, diameter, wall_friction, extra_analytic=extra, analytic=True
         )
     except CaseError as exc:
         _fail(str(exc))
@@ -206,13 +278,15 @@ def sweep(
     workers: Optional[int] = typer.Option(None, "--workers", help="local Dask workers (default: one per core)"),
     retry_failed: bool = typer.Option(False, "--retry-failed", help="run again the points recorded as failed"),
 ) -> None:
-    """Run a parameter sweep (resumable): every point's metrics in sweep.csv / sweep.nc, and figures."""
-    from drumflow.sweep import run_sweep
+    """Run a parameter sweep (resumable): every point's metrics in sweep.csv / sweep.nc, and figures.
 
+    Ctrl-C keeps the points finished so far; the same command again runs the others."""
     try:
         result = run_sweep(sweep_file, out, scheduler=scheduler, workers=workers, retry_failed=retry_failed)
     except (CaseError, ValueError) as exc:
         _fail(str(exc))
+    except SweepInterrupted as exc:
+        _fail(str(exc), code=INTERRUPTED)
     counts = ", ".join(f"{n} {status}" for status, n in sorted(result.counts.items()))
     typer.echo(f"sweep ({result.mode}): {len(result.frame)} points ({counts}); {result.points_run} run now "
                f"in {result.wall_time_s:.1f} s")
@@ -227,8 +301,6 @@ def calibrate(
     workers: Optional[int] = typer.Option(None, "--workers", help="local Dask workers (runs mode)"),
 ) -> None:
     """Fit case parameters to measured targets (differential evolution, batches in parallel)."""
-    from drumflow.sweep.calibrate import calibrate as run_calibration
-
     try:
         result = run_calibration(calibration_file, out, scheduler=scheduler, workers=workers)
     except (CaseError, ValueError) as exc:
@@ -243,10 +315,8 @@ def calibrate(
 
 
 def _measure(*args, **kwargs) -> None:
-    from drumflow.measure.command import measure_command
-
     try:
-        return measure_command(*args, **kwargs)
+        measure_command(*args, **kwargs)
     except (CaseError, ValueError, FileNotFoundError) as exc:
         _fail(str(exc))
 
@@ -254,10 +324,6 @@ def _measure(*args, **kwargs) -> None:
 def _register_measure() -> None:
     """``drumflow measure``: the command function of :mod:`drumflow.measure.command`, with bad
     input turned into the one-line error of every other command."""
-    import functools
-
-    from drumflow.measure.command import measure_command
-
     app.command("measure", help=(measure_command.__doc__ or "").strip().split("\n\n")[0])(
         functools.wraps(measure_command)(_measure)
     )
@@ -269,8 +335,6 @@ _register_measure()
 @app.command()
 def check(case: Path = typer.Argument(..., help="case file (TOML)")) -> None:
     """Validate a case file and print it resolved (every default filled in)."""
-    from drumflow.case import load_case
-
     try:
         typer.echo(load_case(case).to_toml(), nl=False)
     except CaseError as exc:
@@ -280,16 +344,19 @@ def check(case: Path = typer.Argument(..., help="case file (TOML)")) -> None:
 @app.command("case-reference")
 def case_reference() -> None:
     """Print the case-file reference (Markdown), generated from the schema."""
-    from drumflow.case.reference import case_reference_markdown
-
     typer.echo(case_reference_markdown(), nl=False)
 
 
-def _print_table(title: str, answer: dict[str, Any]) -> None:
-    from rich.console import Console
-    from rich.table import Table
+def _rich():
+    """rich's console and table modules, imported when a table is printed (rich is slow to import)."""
+    from rich import console, table
 
-    table = Table(title=title, show_header=True, header_style="bold")
+    return console, table
+
+
+def _print_table(title: str, answer: dict[str, Any]) -> None:
+    console, tables = _rich()
+    table = tables.Table(title=title, show_header=True, header_style="bold")
     table.add_column("quantity")
     table.add_column("value", justify="right")
 
@@ -309,14 +376,12 @@ def _print_table(title: str, answer: dict[str, Any]) -> None:
             table.add_row(prefix, str(value))
 
     add("", answer)
-    Console().print(table)
+    console.Console().print(table)
 
 
 def _print_pattern(answer: dict[str, Any]) -> None:
     """The pattern as two short tables: the summary, and one row per layer section."""
-    from rich.console import Console
-    from rich.table import Table
-
+    console, tables = _rich()
     p = answer["pattern"]
     summary = {
         "regime": answer["regime"],
@@ -334,14 +399,14 @@ def _print_pattern(answer: dict[str, Any]) -> None:
         "estimated_inputs": ", ".join(p["estimated_inputs"]) or "none",
     }
     _print_table("drumflow pattern", {k: v for k, v in summary.items() if v is not None})
-    table = Table(title="sliding-layer sections (000 eqs 14-22)", header_style="bold")
+    table = tables.Table(title="sliding-layer sections (Naumenko 2017 eqs 14-22)", header_style="bold")
     for column in ("R03 [m]", "h [m]", "alpha3 [deg]", "V03 [m/s]", "V_x3a [m/s]", "V(h) [m/s]", "W [m/s2]"):
         table.add_column(column, justify="right")
     for sec in p["sections"]:
         table.add_row(*(f"{v:.4g}" for v in (sec["radius_m"], sec["thickness_m"], sec["angle_deg"],
                                              -sec["base_velocity_m_s"], sec["mean_velocity_m_s"],
                                              sec["surface_velocity_m_s"], sec["w_m_s2"])))
-    Console().print(table)
+    console.Console().print(table)
 
 
 def main() -> None:
