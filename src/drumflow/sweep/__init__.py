@@ -26,7 +26,7 @@ from typing import Any
 
 from drumflow.case import build_case
 from drumflow.core.files import atomic_write_text, clean_stale_temporaries, write_json
-from drumflow.sweep import execute, gather
+from drumflow.sweep import execute, figures, gather
 from drumflow.sweep.execute import BATCH_MODELS, NOT_DONE
 from drumflow.sweep.spec import Sweep, SweepSpec, load_sweep, sweep_from_data
 
@@ -166,10 +166,7 @@ def _run_the_points_not_done(sweep: Sweep, out: Path, scheduler, workers, progre
 
 
 def _figures(sweep: Sweep, frame, directory: Path) -> None:
-    """The sweep's figures; imported here, as they pull in matplotlib, which the command line's
-    other commands (``drumflow --help``, ``drumflow regime``) do not need."""
-    from drumflow.sweep import figures
-
+    """The sweep's figures: each metric against each axis, and the regime map."""
     figures.metrics_against_axes(frame, sweep.fields, directory)
     figures.regime_map(frame, build_case(sweep.base_data), directory)
 

@@ -56,6 +56,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_valida
 
 from drumflow.case import CaseError, build_case, case_error_from, read_toml
 from drumflow.core.files import atomic_write_text, write_json
+from drumflow.report.figures import new_figure, save_figure
 from drumflow.sweep.evaluate import CaseEvaluator
 from drumflow.sweep.execute import BATCH_MODELS
 from drumflow.sweep.spec import apply_overrides, base_case_data
@@ -292,10 +293,7 @@ def _finite(value) -> float | None:
 
 
 def _figures(calibration: CalibrationResult, directory: Path) -> None:
-    """The targets beside the calibrated model, and the convergence; imported here, as the figure
-    plumbing pulls in matplotlib, which the command line's other commands do not need."""
-    from drumflow.report.figures import new_figure, save_figure
-
+    """The targets beside the calibrated model, and the convergence."""
     rows = calibration.targets
     fig = new_figure(max(6.0, 1.1 * len(rows) + 2), 4.2)
     ax = fig.subplots()
