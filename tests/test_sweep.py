@@ -221,3 +221,19 @@ def test_a_status_file_that_is_not_a_finished_record_is_not_done(tmp_path):
     assert read_status(tmp_path) is None
     (tmp_path / "status.json").write_text('{"status": "failed", "message": "invalid case: x"}')
     assert read_status(tmp_path)["status"] == "failed"
+
+
+def test_a_sweep_removes_the_temporaries_a_killed_earlier_run_left_in_its_folder(tmp_path):
+    import subprocess
+    import sys
+
+    gone = subprocess.Popen([sys.executable, "-c", "pass"])
+    gone.wait()  # a writer that no longer runs
+    (tmp_path / "figures").mkdir()
+    left = [tmp_path / f".sweep.tmp-{gone.pid}-abcdefgh.csv",
+            tmp_path / "figures" / f".regime_map.tmp-{gone.pid}-abcdefgh.png"]
+    for path in left:
+        path.write_text("half")
+    spec = _spec([{"field": "operation.fill", "values": [0.2, 0.3]}], execution={"mode": "batch"})
+    run_sweep(sweep_from_data(spec), tmp_path, progress=False)
+    assert not [p for p in tmp_path.rglob("*") if ".tmp-" in p.name]
