@@ -6,8 +6,8 @@ command line and the Python API validate and compute along the same path.
 Every error a user can cause is one line on stderr, ``drumflow: error: ...``, with no traceback:
 bad input (a case value, an option that is not a number, a missing file) exits with status 2
 naming the field, the value and what is allowed; a run stopped by its guard exits with 1; Ctrl-C
-exits with 130 and says what was kept. Only the heavy optional libraries a command needs (rich for
-the tables) are imported inside it, so that ``drumflow --help`` and ``drumflow regime`` stay quick.
+exits with 130 and says what was kept. The layers below are imported at the top; only rich (the
+tables, slow to import) is imported where a table is printed.
 """
 
 from __future__ import annotations
