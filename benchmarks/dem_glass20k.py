@@ -17,6 +17,7 @@ the same machine; benchmarks/liggghts_glass20k/in.glass20k is the matching LIGGG
 from __future__ import annotations
 
 import argparse
+import hashlib
 import json
 import os
 import platform
@@ -27,14 +28,20 @@ from pathlib import Path
 
 import numpy as np
 
+import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
+import numba
+from drumflow.case import build_case
+from drumflow.case.dem import DemSettings
+from drumflow.core.files import RunLog, atomic_path
+from drumflow.models.dem.engine import Engine
+from drumflow.models.dem.model import build_setup, filled_engine
+
 HERE = Path(__file__).resolve().parent
 CACHE = HERE / ".cache" / "glass20k_settled.npz"
 N_PARTICLES = 19_782
 
 
 def make_case():
-    from drumflow.case import build_case
-
     return build_case({
         "drum": {"radius_m": 0.075, "length_m": 0.030, "end_walls": "rotating"},
         "material": {"name": "glass", "particle_diameter_m": 0.002, "particle_density_kg_m3": 2363.0,
@@ -46,18 +53,12 @@ def make_case():
 
 
 def make_settings():
-    from drumflow.case.dem import DemSettings
-
     return DemSettings(normal_law="hertz", tangential_law="mindlin", rolling_law="cdt", time_step_s=2e-5,
                        neighbour_skin_m=1e-3, particle_count=N_PARTICLES, settle_max_time_s=1.0,
                        settle_kinetic_energy_ratio=1e-4, progress=False)
 
 
 def settled_engine(rebuild: bool):
-    from drumflow.models.dem.engine import Engine
-    from drumflow.models.dem.model import build_setup, filled_engine
-    from drumflow.core.files import RunLog, atomic_path
-
     case, s = make_case(), make_settings()
     setup = build_setup(case, s)
     if CACHE.exists() and not rebuild:
@@ -89,8 +90,6 @@ def engine_bytes(eng) -> int:
 
 
 def timed(threads: int, steps: int, rebuild: bool) -> dict:
-    import numba
-
     numba.set_num_threads(threads)
     eng, source = settled_engine(rebuild)
     eng.config.threads = threads
@@ -109,10 +108,6 @@ def timed(threads: int, steps: int, rebuild: bool) -> dict:
 def trajectory_digest(steps: int, rebuild: bool) -> dict:
     """SHA-256 of position, velocity and angular velocity (id order) after ``steps`` steps on one
     thread from the cached settled state."""
-    import hashlib
-
-    import numba
-
     numba.set_num_threads(1)
     eng, source = settled_engine(rebuild)
     eng.config.threads = 1
@@ -127,9 +122,6 @@ def trajectory_digest(steps: int, rebuild: bool) -> dict:
 
 
 def main(argv=None) -> int:
-    import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
-    import numba
-
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=5000)
     p.add_argument("--rebuild-cache", action="store_true")

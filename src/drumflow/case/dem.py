@@ -13,6 +13,15 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from drumflow.case.contact_registry import DAMPING_SETTINGS, ROLLING, TANGENTIAL, normal_law_names
+
+#: the contact-law names a case may give, read from the registry of the contact laws (plain data,
+#: no Numba): one file and one registry row make a new law valid here
+NormalLawName = Literal[normal_law_names()]
+TangentialLawName = Literal[tuple(TANGENTIAL)]
+RollingLawName = Literal[tuple(ROLLING)]
+DampingName = Literal[tuple(DAMPING_SETTINGS)]
+
 
 class SizeDistribution(BaseModel):
     """Particle sizes relative to ``material.particle_diameter_m``."""
@@ -82,14 +91,14 @@ class DemSettings(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     # ---- contact laws
-    normal_law: Literal["hertz", "linear"] = Field(
+    normal_law: NormalLawName = Field(
         "hertz", description="normal force: hertz (Hertz, E* from the material) or linear (003 spring, k = K1 m g / d)")
-    tangential_law: Literal["mindlin", "linear_history", "none"] = Field(
+    tangential_law: TangentialLawName = Field(
         "mindlin", description="tangential force: mindlin (k_t = 8 G* sqrt(R* delta)), linear_history "
         "(k_t = K0/K1 k_n), none; all with spring history and Coulomb limit")
-    rolling_law: Literal["cdt", "none"] = Field(
+    rolling_law: RollingLawName = Field(
         "cdt", description="rolling resistance: cdt (constant directional torque mu_r R* F_n) or none")
-    damping: Literal["restitution"] = Field(
+    damping: DampingName = Field(
         "restitution", description="damping from the restitution coefficient (formulas in docs/models.md)")
     latching_spring: bool = Field(
         False, description="linear law only: Walton & Braun's latching spring (unloading stiffness k/e^2) "

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from drumflow.models.dem.contact.parameters import normal_code, pack_parameters
-from drumflow.models.dem.engine import Engine, EngineConfig, rayleigh_time_step
+from drumflow.models.dem.contact.time_scales import rayleigh_time_step
+from drumflow.models.dem.engine import Engine, EngineConfig
 from drumflow.models.dem.state import ParticleState
 
 E_SOFT = 5e6

@@ -7,8 +7,9 @@ import math
 import numpy as np
 import pytest
 
-from drumflow.models.dem.contact.damping import hertz_contact_time, hertz_rebound_exact, liggghts_beta
-from drumflow.models.dem.contact.model import P_E_STAR
+from drumflow.models.dem.contact.damping.hertz_restitution import hertz_rebound_exact, liggghts_beta
+from drumflow.models.dem.contact.layout import P_E_STAR
+from drumflow.models.dem.contact.time_scales import hertz_contact_time
 from drumflow.models.dem.engine import elastic_energy
 
 from dem_helpers import A, make_engine

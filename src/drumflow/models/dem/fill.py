@@ -22,6 +22,7 @@ import math
 import numpy as np
 
 from drumflow.case.dem import SizeDistribution
+from drumflow.models.dem.walls.lifters import inside_lifters
 
 
 class FillError(ValueError):
@@ -89,8 +90,6 @@ def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng
     gx, gy = np.meshgrid(g, g, indexing="ij")
     inside = gx**2 + gy**2 <= r_max**2
     if lifters is not None and lifters[0] > 0:
-        from drumflow.models.dem.walls.lifters import inside_lifters
-
         inside &= ~inside_lifters(gx, gy, lifters[0], radius, lifters[1], lifters[2], 0.5 * pitch)
     sx, sy = gx[inside], gy[inside]
     sites_per_layer = sx.size

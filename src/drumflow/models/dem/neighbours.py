@@ -300,3 +300,35 @@ def slab_bounds(pos, row_start, partner, cell_size, z_period, box_lo, box_hi):
             if d < 0 or d > 1:
                 return out
     return cut[:nslab + 1].copy()
+
+
+@njit(cache=True, fastmath=False, error_model="numpy")
+def balanced_slab_order(phase, m, nthreads, slab_start, row_start):
+    """The slabs of one phase (slab 2 q + phase for q < m) in an order whose ``nthreads`` contiguous
+    blocks of (nearly) equal length hold (nearly) equal work -- listed pairs plus particles -- so that
+    a static split of the iterations balances the threads: slabs sorted by work and dealt in a snake
+    (0, 1, .., T-1, T-1, .., 0, 0, ..) to the blocks."""
+    t = max(1, min(nthreads, m))
+    work = np.empty(m, np.int64)
+    for q in range(m):
+        s = 2 * q + phase
+        work[q] = (row_start[slab_start[s + 1]] - row_start[slab_start[s]]) + (slab_start[s + 1] - slab_start[s])
+    idx = np.argsort(-work, kind="mergesort")
+    # block b takes the ranks r with snake(r) = b; blocks are laid out one after the other
+    size = np.zeros(t, np.int64)
+    for r in range(m):
+        c = r % (2 * t)
+        b = c if c < t else 2 * t - 1 - c
+        size[b] += 1
+    start = np.zeros(t, np.int64)
+    for b in range(1, t):
+        start[b] = start[b - 1] + size[b - 1]
+    fill = start.copy()
+    order = np.empty(m, np.int64)
+    for r in range(m):
+        c = r % (2 * t)
+        b = c if c < t else 2 * t - 1 - c
+        order[fill[b]] = idx[r]
+        fill[b] += 1
+    return order
+

@@ -1,18 +1,38 @@
-"""Packing material properties into the kernels' parameter vectors (Python side: validate, mix, pack).
+"""From material properties to the kernels' law codes and parameter vectors (Python side: validate,
+mix, pack), read from the tables of :mod:`drumflow.case.contact_registry`.
 
-Effective moduli (same material on both sides unless a wall modulus is given):
+Effective moduli (same material on both sides unless a wall modulus is given), Hertz and Mindlin as
+in LIGGGHTS (Di Renzo & Di Maio 2004):
     1/E* = (1 - nu_i^2)/E_i + (1 - nu_j^2)/E_j,   1/G* = 2 (2 - nu_i)(1 + nu_i)/E_i + 2 (2 - nu_j)(1 + nu_j)/E_j
 A wall is treated as the particle material (E_w = E, nu_w = nu) unless given.
+
+Every sub-model of every family fills the parameter-vector slots it reads (its ``pack``), so one
+vector serves any combination of laws.
 """
 
 from __future__ import annotations
 
+import importlib
+from dataclasses import dataclass
+
 import numpy as np
 
-from drumflow.models.dem.contact import NORMAL_LAWS, ROLLING_LAWS, TANGENTIAL_LAWS
-from drumflow.models.dem.contact.damping import hertz_damping_beta, latching_unloading_ratio, linear_damping_ratio
-from drumflow.models.dem.contact.model import (N_PARAMS, NORMAL_HERTZ, NORMAL_LINEAR_DASHPOT, NORMAL_LINEAR_LATCHING, P_BETA, P_E_STAR,
-                    P_G_STAR, P_K1, P_K2_RATIO, P_KT_RATIO, P_KT_SN, P_MU, P_MU_R, P_ZETA)
+from drumflow.models.dem.contact.layout import N_PARAMS
+from drumflow.case.contact_registry import (FAMILIES, NORMAL, ROLLING, TANGENTIAL, by_code, normal_law_names,
+                                                  normal_submodel)
+
+
+@dataclass(frozen=True)
+class ContactInputs:
+    """What a sub-model's ``pack`` may read: the mixed moduli and the material's contact values."""
+
+    e_star: float  # effective Young's modulus [Pa]
+    g_star: float  # effective shear modulus [Pa]
+    restitution: float
+    friction: float
+    rolling_friction: float
+    linear_stiffness_n_m: float
+    tangential_stiffness_ratio: float
 
 
 def effective_moduli(e1: float, nu1: float, e2: float, nu2: float) -> tuple[float, float]:
@@ -23,30 +43,36 @@ def effective_moduli(e1: float, nu1: float, e2: float, nu2: float) -> tuple[floa
 
 
 def normal_code(normal_law: str, latching: bool) -> int:
-    if normal_law not in NORMAL_LAWS:
-        raise ValueError(f"normal_law {normal_law!r}: must be one of {', '.join(NORMAL_LAWS)}")
-    if normal_law == "hertz":
-        return NORMAL_HERTZ
-    return NORMAL_LINEAR_LATCHING if latching else NORMAL_LINEAR_DASHPOT
+    """The law code of ``normal_law`` (with or without the latching spring)."""
+    if normal_law not in normal_law_names():
+        raise ValueError(f"normal_law {normal_law!r}: must be one of {', '.join(normal_law_names())}")
+    return NORMAL[normal_submodel(normal_law, latching)].code
+
+
+def normal_module(code: int):
+    """The module of the normal law of code ``code`` (for its Python-side functions)."""
+    return importlib.import_module(by_code(NORMAL, code).module)
+
+
+def _code(family: dict, field: str, law: str) -> int:
+    if law not in family:
+        raise ValueError(f"{field} {law!r}: must be one of {', '.join(family)}")
+    return family[law].code
 
 
 def tangential_code(law: str) -> int:
-    if law not in TANGENTIAL_LAWS:
-        raise ValueError(f"tangential_law {law!r}: must be one of {', '.join(TANGENTIAL_LAWS)}")
-    return TANGENTIAL_LAWS[law]
+    return _code(TANGENTIAL, "tangential_law", law)
 
 
 def rolling_code(law: str) -> int:
-    if law not in ROLLING_LAWS:
-        raise ValueError(f"rolling_law {law!r}: must be one of {', '.join(ROLLING_LAWS)}")
-    return ROLLING_LAWS[law]
+    return _code(ROLLING, "rolling_law", law)
 
 
 def pack_parameters(*, youngs_modulus_pa: float, poisson_ratio: float, restitution: float, friction: float,
                     rolling_friction: float, linear_stiffness_n_m: float = 0.0, tangential_stiffness_ratio: float = 0.7,
                     wall: bool = False, wall_youngs_modulus_pa: float | None = None,
                     wall_poisson_ratio: float | None = None) -> np.ndarray:
-    """The parameter vector of one interaction kind (see :mod:`.model` for the layout)."""
+    """The parameter vector of one interaction kind (layout: :mod:`.layout`)."""
     if not 0.0 < restitution <= 1.0:
         raise ValueError(f"restitution {restitution!r}: must be in (0, 1]")
     e2 = youngs_modulus_pa
@@ -55,15 +81,16 @@ def pack_parameters(*, youngs_modulus_pa: float, poisson_ratio: float, restituti
         e2 = wall_youngs_modulus_pa if wall_youngs_modulus_pa is not None else youngs_modulus_pa
         nu2 = wall_poisson_ratio if wall_poisson_ratio is not None else poisson_ratio
     e_star, g_star = effective_moduli(youngs_modulus_pa, poisson_ratio, e2, nu2)
+    inputs = ContactInputs(e_star=e_star, g_star=g_star, restitution=restitution, friction=friction,
+                           rolling_friction=rolling_friction, linear_stiffness_n_m=linear_stiffness_n_m,
+                           tangential_stiffness_ratio=tangential_stiffness_ratio)
     p = np.zeros(N_PARAMS)
-    p[P_E_STAR] = e_star
-    p[P_G_STAR] = g_star
-    p[P_BETA] = hertz_damping_beta(restitution)
-    p[P_K1] = linear_stiffness_n_m
-    p[P_ZETA] = linear_damping_ratio(restitution)
-    p[P_K2_RATIO] = latching_unloading_ratio(restitution)
-    p[P_KT_RATIO] = tangential_stiffness_ratio
-    p[P_MU] = friction
-    p[P_MU_R] = rolling_friction
-    p[P_KT_SN] = np.sqrt(4.0 * g_star / e_star)
+    filled: dict[int, str] = {}
+    for family in FAMILIES.values():
+        for row in family.values():
+            for slot, value in importlib.import_module(row.module).pack(inputs).items():
+                if slot in filled and p[slot] != value:
+                    raise RuntimeError(f"parameter slot {slot}: {row.module} and {filled[slot]} disagree")
+                p[slot] = value
+                filled[slot] = row.module
     return p

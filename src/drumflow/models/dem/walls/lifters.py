@@ -14,13 +14,14 @@ Contact of a sphere (centre c, radius a) with the box: the closest point p of th
 n = (c - p) / d (wall -> particle). A centre inside the box (a deep penetration that a sound time
 step never produces) takes the nearest face: delta = a + depth, n that face's outward normal. The
 plate is a rigid body turning about z: its velocity at p is omega (-p_y, p_x, 0), its spin omega.
-The force law is the particle-wall one (the cylinder's), see ``engine._wall_contact``.
+The force law is the particle-wall one (the cylinder's), see :func:`..wall_forces.wall_contact`.
 """
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 
@@ -75,8 +76,6 @@ def lifter_contact(x, y, a, radius, height, half_thickness, c, s_):
 
 def lifter_angles(count: int, omega: float, t: float):
     """Angles [rad] of the plates at time t (numpy; for output and tests)."""
-    import numpy as np
-
     return 2.0 * math.pi * np.arange(count) / max(count, 1) + omega * t
 
 
@@ -84,8 +83,6 @@ def inside_lifters(x, y, count: int, radius: float, height: float, thickness: fl
                    theta0: float = 0.0):
     """Mask of points (x, y) closer than ``clearance`` to a plate at its t = 0 angles (numpy; for
     the filling)."""
-    import numpy as np
-
     x = np.asarray(x, float)
     y = np.asarray(y, float)
     hit = np.zeros(x.shape, bool)
