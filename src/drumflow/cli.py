@@ -6,8 +6,9 @@ command line and the Python API validate and compute along the same path.
 Every error a user can cause is one line on stderr, ``drumflow: error: ...``, with no traceback:
 bad input (a case value, an option that is not a number, a missing file) exits with status 2
 naming the field, the value and what is allowed; a run stopped by its guard exits with 1; Ctrl-C
-exits with 130 and says what was kept. The layers below are imported at the top; only rich (the
-tables, slow to import) is imported where a table is printed.
+exits with 130 and says what was kept. The API and the sweeps (which load matplotlib, xarray and
+pandas) and rich (the tables) are imported when a command needs them, so ``drumflow --help`` and
+``drumflow check`` stay quick.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ import functools
 import json
 import sys
 from pathlib import Path
-from typing import Any, Optional
+from typing import Annotated, Any, Optional
 
 import typer
 from typer.core import TyperGroup
@@ -26,13 +27,27 @@ try:  # typer >= 0.2x carries its own copy of click; its usage errors derive fro
 except ImportError:  # pragma: no cover - typer over click
     from click import ClickException as UsageError
 
-from drumflow import api
 from drumflow.case import CaseError, build_case, load_case, read_toml
 from drumflow.case.reference import case_reference_markdown
 from drumflow.core.result import RunStopped
-from drumflow.measure.command import measure_command
-from drumflow.sweep import SweepInterrupted, run_sweep
-from drumflow.sweep.calibrate import calibrate as run_calibration
+from drumflow.measure.command import geometry_from_options, parse_circle
+
+def _api():
+    """:mod:`drumflow.api`, imported when a command runs: it loads matplotlib, xarray and pandas
+    (the report and the measurement), which ``drumflow --help`` does not need."""
+    from drumflow import api
+
+    return api
+
+
+def _sweep():
+    """:mod:`drumflow.sweep` (and its calibration), imported when a sweep command runs (it loads
+    the API)."""
+    from drumflow import sweep
+    from drumflow.sweep import calibrate
+
+    return sweep, calibrate
+
 
 #: exit status of bad input, of a run its guard stopped, and of Ctrl-C (128 + SIGINT)
 INPUT_ERROR, RUN_STOPPED, INTERRUPTED = 2, 1, 130
@@ -154,13 +169,13 @@ def run(
 ) -> None:
     """Run a case on its model and write the result folder."""
     try:
-        resolved = api.resolve(case)
+        resolved = _api().resolve(case)
         if resume:
             resolved = with_resume(resolved)
     except CaseError as exc:
         _fail(str(exc))
     try:
-        output = api.run(resolved, out)
+        output = _api().run(resolved, out)
     except FileNotFoundError as exc:  # --resume without a checkpoint (CheckpointMissing), a missing file
         _fail(_os_error_text(exc) if exc.filename else str(exc))
     except ValueError as exc:
@@ -210,7 +225,7 @@ def regime(
                                       analytic=True)
     except CaseError as exc:
         _fail(str(exc))
-    answer = api.regime(resolved, out=out)
+    answer = _api().regime(resolved, out=out)
     if as_json:
         typer.echo(json.dumps(answer, indent=2))
     else:
@@ -260,7 +275,7 @@ def pattern(
     except CaseError as exc:
         _fail(str(exc))
     try:
-        answer = api.pattern(resolved, out=out)
+        answer = _api().pattern(resolved, out=out)
     except ValueError as exc:  # inputs the pattern cannot be built from (e.g. alpha1 <= phi)
         _fail(str(exc))
     if as_json:
@@ -282,11 +297,12 @@ def sweep(
 
     Ctrl-C keeps the points finished so far; the same command again runs the others."""
     try:
-        result = run_sweep(sweep_file, out, scheduler=scheduler, workers=workers, retry_failed=retry_failed)
+        sweep, _ = _sweep()
+        result = sweep.run_sweep(sweep_file, out, scheduler=scheduler, workers=workers, retry_failed=retry_failed)
     except (CaseError, ValueError) as exc:
         _fail(str(exc))
-    except SweepInterrupted as exc:
-        _fail(str(exc), code=INTERRUPTED)
+    except KeyboardInterrupt as exc:  # SweepInterrupted says what was kept
+        _fail(str(exc) or "sweep interrupted", code=INTERRUPTED)
     counts = ", ".join(f"{n} {status}" for status, n in sorted(result.counts.items()))
     typer.echo(f"sweep ({result.mode}): {len(result.frame)} points ({counts}); {result.points_run} run now "
                f"in {result.wall_time_s:.1f} s")
@@ -302,7 +318,8 @@ def calibrate(
 ) -> None:
     """Fit case parameters to measured targets (differential evolution, batches in parallel)."""
     try:
-        result = run_calibration(calibration_file, out, scheduler=scheduler, workers=workers)
+        _, calibration = _sweep()
+        result = calibration.calibrate(calibration_file, out, scheduler=scheduler, workers=workers)
     except (CaseError, ValueError) as exc:
         _fail(str(exc))
     params = ", ".join(f"{k} = {v:.5g}" for k, v in result.parameters.items())
@@ -314,6 +331,29 @@ def calibrate(
     typer.echo(f"wrote {out / 'calibration.json'}, {out / 'calibrated_case.toml'} and {out / 'figures'}")
 
 
+def measure_command(
+    source: Annotated[str, typer.Argument(help="dump file/glob, .vtp/.vtu/.pvd, result folder or image")],
+    case: Annotated[Optional[Path], typer.Option("--case", help="case TOML giving the drum and speed")] = None,
+    radius: Annotated[Optional[float], typer.Option("--radius", help="drum radius R [m]")] = None,
+    axis: Annotated[str, typer.Option("--axis", help="drum axis: z or x")] = "z",
+    center: Annotated[Optional[str], typer.Option("--center", help="axis position 'X,Y' [m]")] = None,
+    rpm: Annotated[Optional[float], typer.Option("--rpm", help="drum speed [rpm], + = counter-clockwise")] = None,
+    out: Annotated[Path, typer.Option("--out", help="result folder")] = Path("drumflow-measure"),
+    length: Annotated[Optional[float], typer.Option("--length", help="drum length [m]")] = None,
+    dt: Annotated[Optional[float], typer.Option("--dt", help="simulation time step [s] (dump files)")] = None,
+    circle: Annotated[Optional[str], typer.Option("--circle", help="images: drum circle 'CX,CY,R' in pixels")] = None,
+) -> dict:
+    """Measure SOURCE and write metrics.json, fields.nc and figures/ to OUT; prints the main metrics."""
+    geom = geometry_from_options(case, radius, axis, center, rpm, length)
+    metrics = _api().measure(source, out=out, case=case, geometry=geom, timestep_s=dt, image_circle=parse_circle(circle))
+    keys = ("regime", "angle_of_repose_deg", "angle_of_repose_max_local_deg", "flowing_depth_m",
+            "surface_velocity_max_m_s")
+    print(json.dumps({k: metrics[k] for k in keys if k in metrics}, indent=1))
+    print(f"wrote {Path(out) / 'metrics.json'}")
+    return metrics
+
+
+
 def _measure(*args, **kwargs) -> None:
     try:
         measure_command(*args, **kwargs)
@@ -322,8 +362,8 @@ def _measure(*args, **kwargs) -> None:
 
 
 def _register_measure() -> None:
-    """``drumflow measure``: the command function of :mod:`drumflow.measure.command`, with bad
-    input turned into the one-line error of every other command."""
+    """``drumflow measure``: :func:`measure_command`, with bad input turned into the one-line
+    error of every other command."""
     app.command("measure", help=(measure_command.__doc__ or "").strip().split("\n\n")[0])(
         functools.wraps(measure_command)(_measure)
     )

@@ -54,7 +54,7 @@ def test_png_series_of_a_liggghts_bed_through_measure(tmp_path):
 
 
 def test_given_circle_and_command(tmp_path):
-    from drumflow.measure.command import measure_command
+    from drumflow.cli import measure_command
 
     fr = synthetic_bed(R, 0.03, 0.3, 30.0, 0.002, 1.0, 0.01, 0.3, n_frames=1, seed=30)
     g = DrumGeometry(R, length_m=0.03, omega_rad_s=1.0)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drumflow.measure.command import measure_command
+from drumflow.cli import measure_command
 from drumflow.core.frames import DrumGeometry
 from drumflow.measure.measure import measure
 from drumflow.measure.readers import read_source

@@ -1,20 +1,17 @@
 """``drumflow measure SOURCE [--case CASE.toml | --radius R --axis z --center X,Y --rpm N] --out DIR``
 
 The options of the command, parsed into a drum geometry and an image circle
-(:func:`geometry_from_options`, :func:`parse_circle`), and :func:`measure_command`, the typer-shaped
-command function the CLI registers; bad input raises :class:`drumflow.case.CaseError` or
+(:func:`geometry_from_options`, :func:`parse_circle`); the command itself is
+:func:`drumflow.cli.measure_command`. Bad input raises :class:`drumflow.case.CaseError` or
 ValueError with a one-line message.
 """
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import replace
 from pathlib import Path
-from typing import Annotated, Optional
-
-import typer
+from typing import Optional
 
 from drumflow.case import load_case
 from drumflow.core.frames import AXES, DrumGeometry
@@ -76,29 +73,3 @@ def geometry_from_options(case: Optional[Path], radius: Optional[float], axis: s
         raise ValueError(f"--radius {radius!r}: must be a positive length in metres")
     return DrumGeometry(radius_m=radius, center=c, axis=axis, length_m=length,
                         omega_rad_s=None if rpm is None else rpm * 2 * math.pi / 60.0, origin="options")
-
-
-def measure_command(
-    source: Annotated[str, typer.Argument(help="dump file/glob, .vtp/.vtu/.pvd, result folder or image")],
-    case: Annotated[Optional[Path], typer.Option("--case", help="case TOML giving the drum and speed")] = None,
-    radius: Annotated[Optional[float], typer.Option("--radius", help="drum radius R [m]")] = None,
-    axis: Annotated[str, typer.Option("--axis", help="drum axis: z or x")] = "z",
-    center: Annotated[Optional[str], typer.Option("--center", help="axis position 'X,Y' [m]")] = None,
-    rpm: Annotated[Optional[float], typer.Option("--rpm", help="drum speed [rpm], + = counter-clockwise")] = None,
-    out: Annotated[Path, typer.Option("--out", help="result folder")] = Path("drumflow-measure"),
-    length: Annotated[Optional[float], typer.Option("--length", help="drum length [m]")] = None,
-    dt: Annotated[Optional[float], typer.Option("--dt", help="simulation time step [s] (dump files)")] = None,
-    circle: Annotated[Optional[str], typer.Option("--circle", help="images: drum circle 'CX,CY,R' in pixels")] = None,
-) -> dict:
-    """Measure SOURCE and write metrics.json, fields.nc and figures/ to OUT; prints the main metrics."""
-    # the command composes measure -> report through the API; it belongs to cli.py (above the
-    # API), where it moves next: until then this is the one import of the API below it
-    from drumflow.api import measure
-
-    geom = geometry_from_options(case, radius, axis, center, rpm, length)
-    metrics = measure(source, out=out, case=case, geometry=geom, timestep_s=dt, image_circle=parse_circle(circle))
-    keys = ("regime", "angle_of_repose_deg", "angle_of_repose_max_local_deg", "flowing_depth_m",
-            "surface_velocity_max_m_s")
-    print(json.dumps({k: metrics[k] for k in keys if k in metrics}, indent=1))
-    print(f"wrote {Path(out) / 'metrics.json'}")
-    return metrics
