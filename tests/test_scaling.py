@@ -86,7 +86,7 @@ def test_fit_rejects_bad_input():
 
 def test_table_i_fit_is_the_documented_collapse():
     # 001 Fig. 5(a): theta_m/theta_ave rises linearly with Fr*. Refitted on the 18 Table I angles:
-    # a = 1.0653 +- 0.0199, b = 2.0526 +- 0.1306, R^2 = 0.9391 (docs/models.md).
+    # a = 1.0653 +- 0.0199, b = 2.0526 +- 0.1306, R^2 = 0.9391 (docs/models/analytic.md).
     fit = table_i_fit()
     assert fit.n_points == 18
     assert fit.slope > 0 and fit.slope > 5 * fit.slope_stderr

@@ -99,7 +99,7 @@ class DemSettings(BaseModel):
     rolling_law: RollingLawName = Field(
         "cdt", description="rolling resistance: cdt (constant directional torque mu_r R* F_n) or none")
     damping: DampingName = Field(
-        "restitution", description="damping from the restitution coefficient (formulas in docs/models.md)")
+        "restitution", description="damping from the restitution coefficient (formulas in docs/models/dem-contact-laws.md)")
     latching_spring: bool = Field(
         False, description="linear law only: Walton & Braun's latching spring (unloading stiffness k/e^2) "
         "instead of a dashpot")

@@ -68,7 +68,7 @@ def test_settling_column_packs_without_overshoot(implicit):
     overburden, eq11(phi_0) = (rho_s - rho_f) g (M - phi_0 h/2), M the solid volume per unit area;
     the settled bed hardly moves (phi changes by < 5e-4 over its last 0.05 s: slow compaction) and its cells below
     the surface cell move at < 5e-3 m/s (the two surface cells keep cell velocities of mm/s to cm/s
-    that carry no flux: a known artefact, docs/models.md)."""
+    that carry no flux: a known artefact, docs/models/continuum.md)."""
     st = ContinuumSettings(e_r_pa=0.05, pressure_model="eq11")
     g = strip_grid(1, 40, 0.001)
     S = _solver(g, st, options=SolverOptions(implicit_solid_pressure=implicit))

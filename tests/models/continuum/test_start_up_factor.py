@@ -1,4 +1,4 @@
-"""Kinetic theory's start-up factor on seed 004's drum (issue 4; docs/models.md, "Start-up factor").
+"""Kinetic theory's start-up factor on seed 004's drum (issue 4; docs/models/continuum.md, "Start-up factor").
 
 004's soybean drum (D = 215 mm, fill 18.81 %, 6.2 mm beans, e = 0.85, 1.45 rad/s, no end walls,
 packing limit 0.6, the JJ frictional pressure from phi = 0.59, Theta transported), l/R = 1/15,

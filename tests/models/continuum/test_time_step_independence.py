@@ -1,4 +1,4 @@
-"""The steady rolling bed of mu(I) does not depend on the time step (issue 4; docs/models.md,
+"""The steady rolling bed of mu(I) does not depend on the time step (issue 4; docs/models/continuum-solid-stress.md,
 "Relaxed shear rate of the pressure").
 
 The default drum (R 75 mm, 2 mm glass, fill 0.25) at 20 rpm and 001's mesh l/R = 1/37.5, from rest

@@ -1,5 +1,5 @@
 """Kinematic mass balance through the centre line of a steady rolling bed
-(:mod:`drumflow.models.dem.kinematics`; derivation in docs/models.md, DEM kinematics).
+(:mod:`drumflow.models.dem.kinematics`; derivation in docs/models/dem.md, DEM kinematics).
 
 Analytic answers: Q_down = Q_up (steady state, no accumulation on either side of the line);
 Q_up = int phi omega_b r dr over the passive column (solid-body rotation); in the thin-layer,
@@ -81,7 +81,7 @@ def test_centre_line_mass_balance_of_a_rolling_bed(tmp_path):
     Measured (this machine, 2026-12-14): down/up = 0.986, up / column solid body = 0.967, but
     down / (phi_b omega L^2 / 2) = 0.877: the thin-layer formula is 12 % high here because of the
     layer depth (R^2 - r_0^2 = 0.965 L^2), the loose wall layer (column mean phi below phi_b) and
-    wall slip (omega_b = 0.965 omega); see docs/models.md (DEM, kinematics)."""
+    wall slip (omega_b = 0.965 omega); see docs/models/dem.md (DEM, kinematics)."""
     R, Lz, d, rpm = 0.03, 0.008, 0.002, 10.0
     case = build_case({
         "drum": {"radius_m": R, "length_m": Lz, "end_walls": "periodic"},

@@ -2,7 +2,7 @@
 
 Cell fields ``(ny, nx)`` float64: ``phi`` solid fraction, ``us, vs`` solid and ``uf, vf`` fluid
 velocity [m/s], ``p`` shared fluid pressure [Pa] (hydrostatic part included), ``p_s`` solid
-pressure [Pa] (per unit mixture area, the one definition of docs/models.md), ``eta`` solid shear
+pressure [Pa] (per unit mixture area, the one definition of docs/models/continuum-solid-stress.md), ``eta`` solid shear
 viscosity [Pa s], ``shear_rate`` ``sqrt(2 D':D')`` [1/s] of the solids, ``theta`` the granular
 temperature Theta [m^2/s^2] (kinetic theory; zeros otherwise), ``shear_rate_pressure`` the shear
 rate a rate-dependent solid pressure reads (``shear_rate`` relaxed over a short time; zeros until

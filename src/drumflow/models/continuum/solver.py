@@ -1,7 +1,7 @@
 """The two-phase (Euler-Euler) solver core: Chen et al. (2024) eqs 1-7 on a :class:`.grid.Grid`.
 
 Equations (per unit volume; ``phi = phi_s``, ``phi_f = 1 - phi``; one shared fluid pressure ``p``;
-``p_s`` the solid pressure per unit mixture area of docs/models.md)::
+``p_s`` the solid pressure per unit mixture area of docs/models/continuum-solid-stress.md)::
 
     d phi/dt + div(phi u_s) = 0,          div(phi u_s + phi_f u_f) = 0
     phi rho_s Du_s/Dt   = -phi grad p - grad p_s + div(2 eta D'_s) + phi rho_s g + K (u_f - u_s)
@@ -46,7 +46,7 @@ local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``)
 compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
 limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
 stably, but its angle came out 2.7 deg lower; halving the limited step changes it by 0.01 deg:
-docs/models.md). ``"transport"``: after step 6, one step of Rong et al. (2022) eq 14 / 004 eq 12::
+docs/models/continuum-solid-stress.md). ``"transport"``: after step 6, one step of Rong et al. (2022) eq 14 / 004 eq 12::
 
     3/2 [d(phi rho_s Theta)/dt + div(phi rho_s u_s Theta)]
         = (-p_s I + tau):grad u_s + div(kappa grad Theta) - gamma_s - 3 K Theta
@@ -58,7 +58,7 @@ Johnson-Jackson wall its Robin flux). Cut cells below ``source_merge_alpha`` (0.
 ``div u_s`` and ``D':D'`` as the volume mean over the group that links them to their widest
 neighbour (:func:`.grid.small_cell_groups`, :func:`.operators.group_mean`): the face divergence
 of a sliver is its net flux over a tiny volume, and fed to the explicit compression heating it
-raised Theta to 1e2-1e3 m^2/s^2 in single corner cells once the step grew (docs/models.md).
+raised Theta to 1e2-1e3 m^2/s^2 in single corner cells once the step grew (docs/models/continuum-solid-stress.md).
 
 Johnson-Jackson wall (Rong et al. 2022, eq 33; ``closures.wall.velocity_condition == "stress"``):
 a wall stress on a free-slip stress operator, point-implicit (:mod:`.stress_solve`); the implicit
@@ -341,7 +341,7 @@ class ContinuumSolver:
         """``d gamma_p/dt = (gamma_dot - gamma_p)/tau`` over the step, backward Euler with the
         step's shear rate: ``gamma_p <- (gamma_p + (dt/tau) gamma_dot)/(1 + dt/tau)``. The same
         steady state; a shear-rate change at the grid scale and step rate reaches the pressure
-        damped by ``(dt/tau)/(2 + dt/tau)`` (docs/models.md, "Relaxed shear rate of the pressure")."""
+        damped by ``(dt/tau)/(2 + dt/tau)`` (docs/models/continuum-solid-stress.md, "Relaxed shear rate of the pressure")."""
         tau = self.opt.pressure_rate_relaxation_time
         if tau <= 0:
             return
@@ -409,7 +409,7 @@ class ContinuumSolver:
         a cell; beyond, Theta is capped at the velocity difference over a cell, ``Theta h^2 /
         (h^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
         ``max(div u, 0)``: dilation cools, but the compression work ``-p_s div u`` is left out (with
-        no heat capacity it fed back through the pressure and diverged; docs/models.md)."""
+        no heat capacity it fed back through the pressure and diverged; docs/models/continuum-solid-stress.md)."""
         return self._local_balance_temperature(np.sqrt(self._group_mean(gamma * gamma)))
 
     def _local_balance_temperature(self, gamma_src) -> np.ndarray:
@@ -530,7 +530,7 @@ class ContinuumSolver:
             c_ac = o.acoustic_courant_implicit if o.implicit_solid_pressure else o.acoustic_courant
             if o.implicit_solid_pressure and o.acoustic_courant_start_up > 0 and s.time < o.start_up_time:
                 # the start from rest (a dense bed under a turning wall) bursts at factors its
-                # rolling bed takes (kinetic theory on 004's drum: docs/models.md)
+                # rolling bed takes (kinetic theory on 004's drum: docs/models/continuum.md)
                 c_ac = min(c_ac, o.acoustic_courant_start_up)
             dt = min(dt, c_ac * g.h / (umax + cmax))
         return dt
@@ -585,7 +585,7 @@ class ContinuumSolver:
         The wall faces carry no flux, so nothing else stops it: in a nearly empty wall cell (no solid
         pressure, no stress) the solids' cell velocity otherwise gathers gravity, reaching 2-3.5 m/s
         into the wall at the toe of a 20 rpm cascade (mu(I), l/R = 1/20) though it carries no flux.
-        The bulk does not notice (angles unchanged to 0.01 deg, docs/models.md)."""
+        The bulk does not notice (angles unchanged to 0.01 deg, docs/models/continuum-walls.md)."""
         s = self.state
         k = self._wall_cells
         if k[0].size == 0:

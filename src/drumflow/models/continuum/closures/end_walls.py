@@ -14,7 +14,7 @@ passive bed (``u' = 0``) and acts only where the grains slide past the walls: in
 This is the side-wall friction of narrow-channel flows, Jop, Forterre & Pouliquen (2005, J. Fluid
 Mech. 541, 167), eq 2.4: ``mu_w p h / W`` per unit area of a layer of depth ``h`` between walls ``W``
 apart, which is (1) integrated over the depth. It is drumflow's addition to 001's model (001 eqs 1-7
-carry no end-wall term); docs/models.md says why: a 2D mu(I) bed with Table III's coefficients
+carry no end-wall term); docs/models/continuum-walls.md says why: a 2D mu(I) bed with Table III's coefficients
 rolls several degrees below Table I.
 
 Regularised as the mu(I) viscosity is: ``u'/|u'|`` -> ``u'/sqrt(|u'|^2 + u_reg^2)``, so the term

@@ -30,7 +30,7 @@ bottom of the 001 drum is carried at phi_s = 0.5702, i.e. every bed stays at phi
 formula with ``E_r = 0.05 Pa`` (OpenFOAM's Johnson-Jackson ``Fr``) carries it at phi_s of about
 0.61, close to the 0.618 packing 001 measured (a "GPa" for "Pa" slip in 001 is likely). drumflow's
 default (``[model.continuum] e_r_pa``) is 0.05 Pa; the printed value is one setting away and needs
-the explicit solid-pressure coupling (docs/models.md, "Choices of this session").
+the explicit solid-pressure coupling (docs/models/continuum-solid-stress.md, "mu(I)").
 
 Inertial number, 001 eq 12::
 
