@@ -16,8 +16,8 @@ length), averaged over the snapshots. Its sign changes once, at the zero-velocit
 (r_0 = c + zeta_0). The down-flux Q_down = int max(q, 0) dzeta (the flowing layer) and the up-flux
 Q_up = int max(-q, 0) dzeta (the passive bed) are solid volumes per unit time and length [m^2/s].
 
-Analytic answers (docs/models.md, DEM kinematics): steady state -> Q_down = Q_up; solid-body rotation of
-the passive bed at packing phi_b -> Q_up = phi_b omega (R^2 - r_0^2) / 2
+Analytic answers (the DEM model's reference page, kinematics): steady state -> Q_down = Q_up;
+solid-body rotation of the passive bed at packing phi_b -> Q_up = phi_b omega (R^2 - r_0^2) / 2
 = phi_b omega L^2 / 2 (1 - (2 c delta_0 + delta_0^2) / L^2), delta_0 = zeta_0 the layer depth at
 the centre; omega L^2 / 2 is the thin-layer limit.
 """
@@ -138,26 +138,3 @@ def centre_line_flux(snapshots, chord, radius_m: float, omega_rad_s: float, leng
     return CentreLineFlux(mid, q, phi, q_down, q_up, zeta0, c, math.sqrt(max(R * R - c * c, 0.0)), phi_b,
                           float(omega_rad_s), R, omega_bed)
 
-
-def measure_result_folder(directory, radius_m: float, omega_rad_s: float, length_m: float,
-                          t_from: float = 0.0, **kw) -> CentreLineFlux:
-    """:func:`centre_line_flux` of the snapshots of a DEM result folder with time >= ``t_from``, the
-    surface line from :mod:`drumflow.measure` on the same snapshots."""
-    from pathlib import Path
-
-    from drumflow.core.frames import DrumGeometry, ParticleFrames
-    from drumflow.measure.measure import analyse_particles
-    from drumflow.models.dem.model import load_snapshots
-
-    frames = load_snapshots(Path(directory) / "particles")
-    keep = tuple(f for f in frames.frames if f.time >= t_from)
-    meas = analyse_particles(ParticleFrames(keep, source_kind="drumflow"),
-                             DrumGeometry(radius_m=radius_m, length_m=length_m, omega_rad_s=omega_rad_s), tags=False)
-    if meas.surface is None:
-        raise ValueError("no free surface measured in the snapshots")
-    snaps = []
-    for p in sorted((Path(directory) / "particles").glob("snapshot_*.npz")):
-        with np.load(p) as z:
-            if float(z["time"]) >= t_from:
-                snaps.append((np.array(z["position"]), np.array(z["velocity"]), np.array(z["radius"])))
-    return centre_line_flux(snaps, meas.surface.chord, radius_m, omega_rad_s, length_m, **kw)
