@@ -2,19 +2,28 @@
 code it is given, looked up in :mod:`drumflow.case.contact_registry` when the calling kernel is compiled.
 
 The law code must be a Numba literal (the step functions pass it through ``numba.literally``): the
-lookup happens at typing time and no law test is left in the compiled loop. (The overloads are not
-inlined at the Numba IR level, which warns on the nested inlining; LLVM inlines the small calls.) Adding a law needs no line here: a new row in :mod:`drumflow.case.contact_registry` and its module are enough.
+lookup happens at typing time and no law test is left in the compiled loop. The overloads are
+inlined at the Numba IR level (``inline="always"``): left to LLVM, the calls cost the glass20k
+benchmark about 10 % of its one-thread rate (2.45-2.72e6 against 2.56-3.10e6 particle-steps/s
+before the laws became modules; 3.02-3.07e6 inlined, same trajectory bit for bit). Numba's pedantic
+IR check then warns, while the step function compiles, that an inlined variable "is not in scope"
+(``NumbaIRAssumptionWarning``, an internal self-check, not a fault of the code); that one category is
+silenced for the DEM's own modules only. Adding a law needs no line here: a new row in
+:mod:`drumflow.case.contact_registry` and its module are enough.
 """
 
 from __future__ import annotations
 
 import importlib
+import warnings
 
 from numba import types
-from numba.core.errors import TypingError
+from numba.core.errors import NumbaIRAssumptionWarning, TypingError
 from numba.extending import overload
 
 from drumflow.case.contact_registry import DAMPING, NORMAL, ROLLING, TANGENTIAL, by_code
+
+warnings.filterwarnings("ignore", category=NumbaIRAssumptionWarning, module=r".*drumflow[/\\.]models[/\\.]dem")
 
 
 def _kernel(family: dict, code, attr: str):
@@ -57,7 +66,7 @@ def rolling_torque(rlaw, wx, wy, wz, fn_el, r_eff, P):
     raise NotImplementedError("a Numba dispatch stub: call it from compiled code")
 
 
-@overload(normal_force, prefer_literal=True)
+@overload(normal_force, prefer_literal=True, inline="always")
 def _normal_force(nlaw, delta, r_eff, P, hist, k):
     kernel = _kernel(NORMAL, nlaw, "force")
 
@@ -67,7 +76,7 @@ def _normal_force(nlaw, delta, r_eff, P, hist, k):
     return impl
 
 
-@overload(damping_normal_force, prefer_literal=True)
+@overload(damping_normal_force, prefer_literal=True, inline="always")
 def _damping_normal_force(nlaw, fn_el, sn, m_eff, vn, P):
     kernel = _damping_kernel(nlaw, "normal_force")
 
@@ -77,7 +86,7 @@ def _damping_normal_force(nlaw, fn_el, sn, m_eff, vn, P):
     return impl
 
 
-@overload(damping_tangential_coefficient, prefer_literal=True)
+@overload(damping_tangential_coefficient, prefer_literal=True, inline="always")
 def _damping_tangential_coefficient(nlaw, kt, m_eff, sq_sn_m, P):
     kernel = _damping_kernel(nlaw, "tangential_coefficient")
 
@@ -87,7 +96,7 @@ def _damping_tangential_coefficient(nlaw, kt, m_eff, sq_sn_m, P):
     return impl
 
 
-@overload(tangential_force, prefer_literal=True)
+@overload(tangential_force, prefer_literal=True, inline="always")
 def _tangential_force(tlaw, nlaw, fx, fy, fz, cvx, cvy, cvz, vn, nx, ny, nz, delta, r_eff, m_eff, kn, sq_sn_m, fn,
                       hist, k, P, dt):
     kernel = _kernel(TANGENTIAL, tlaw, "force")
@@ -100,7 +109,7 @@ def _tangential_force(tlaw, nlaw, fx, fy, fz, cvx, cvy, cvz, vn, nx, ny, nz, del
     return impl
 
 
-@overload(rolling_torque, prefer_literal=True)
+@overload(rolling_torque, prefer_literal=True, inline="always")
 def _rolling_torque(rlaw, wx, wy, wz, fn_el, r_eff, P):
     kernel = _kernel(ROLLING, rlaw, "torque")
 
