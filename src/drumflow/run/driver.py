@@ -35,32 +35,34 @@ def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
     model_class, result_function = load_model(kind)
     if result_function is None:  # a model without time steps
         return model_class(case, log)
-    model = model_class(case, settings, log)
-    _set_threads(model.settings.threads)
     out = Path(case.output.directory)
     ckpt = out / CHECKPOINT_NAME
-    if model.settings.resume:
-        path = checkpoint_to_resume(out)
-        arrays, records = read_checkpoint(path)
-        model.resume(arrays, records, str(path))
-        log.info(f"{kind}: resumed from {path} at t = {model.time:.6g} s (step {model.steps})")
-        fresh = False
+    chosen = settings if settings is not None else getattr(case.model, kind, None)
+    resume_from = checkpoint_to_resume(out) if getattr(chosen, "resume", False) else None  # before any work
+    model = model_class(case, settings, log)
+    _set_threads(model.settings.threads)
+    if resume_from is not None:
+        arrays, records = read_checkpoint(resume_from)
+        model.resume(arrays, records, str(resume_from))
+        log.info(f"{kind}: resumed from {resume_from} at t = {model.time:.6g} s (step {model.steps})")
     else:
         model.start_fresh(log)
-        fresh = True
     sim = Simulation(model, model.records, callbacks(model, out, log), ckpt, log, progress=model.settings.progress,
                      stop_error=model.stop_error)
-    if fresh:
+    if resume_from is None:
         sim.start_fresh()
     sim.run()
-    if kind == "continuum":
-        log.info(f"continuum: {sim.steps_run} steps in {sim.wall_s:.3g} s "
-                 f"({sim.steps_run / sim.wall_s if sim.wall_s > 0 else 0:.3g} steps/s) to t = {model.time:.6g} s")
-        times, stacks = load_field_snapshots(out / FIELD_SNAPSHOTS, int(model.records["n_out"]))
-        return result_function(case, model.setup, model.records, times, stacks, log)
     model.finish_log(log, sim.steps_run, sim.wall_s)
+    return result_function(case, model, read_snapshots(model, out), log)
+
+
+def read_snapshots(model, out: Path):
+    """The run's snapshots, read back for its result: (times, name -> (T, ny, nx)) of the field
+    snapshots, or (frames, paths) of the particle snapshots."""
+    if model.snapshot_kind == "fields":
+        return load_field_snapshots(out / FIELD_SNAPSHOTS, int(model.records["n_out"]))
     pdir = out / PARTICLE_SNAPSHOTS
-    return result_function(case, model, load_particle_snapshots(pdir), particle_snapshot_paths(pdir), log)
+    return load_particle_snapshots(pdir), particle_snapshot_paths(pdir)
 
 
 def callbacks(model, out: Path, log) -> list[Callback]:

@@ -357,3 +357,7 @@ class ContinuumModel:
 
     def rate_text(self, steps: int, wall_s: float) -> str:
         return f"{steps / wall_s if wall_s > 0 else 0.0:.3g} steps/s"
+
+    def finish_log(self, log, steps: int, wall_s: float) -> None:
+        log.info(f"continuum: {steps} steps in {wall_s:.3g} s ({self.rate_text(steps, wall_s)}) to "
+                 f"t = {self.time:.6g} s")

@@ -84,11 +84,13 @@ def _measurable(stacks: dict[str, np.ndarray], sel: np.ndarray, times: np.ndarra
     return xr.Dataset(mvars, coords={"time": times[sel], "x": x, "y": y})
 
 
-def continuum_result(case, setup, meta: dict, times: np.ndarray, stacks: dict[str, np.ndarray], log) -> ModelResult:
-    """The :class:`ModelResult` of a finished run: ``meta`` its records, ``times`` and ``stacks``
-    (name -> (T, ny, nx)) its snapshots."""
+def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndarray]], log) -> ModelResult:
+    """The :class:`ModelResult` of a finished run of ``model`` (a :class:`ContinuumModel`);
+    ``snapshots`` its (times, name -> (T, ny, nx))."""
     import xarray as xr
 
+    setup, meta = model.setup, model.records
+    times, stacks = snapshots
     s, solver, grid = setup.settings, setup.solver, setup.grid
     R = case.drum.radius_m
     omega = setup.omega

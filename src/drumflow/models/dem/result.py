@@ -34,8 +34,10 @@ def snapshot_kinetic_energy(frames: ParticleFrames, density: float) -> tuple[np.
     return np.array(t), np.array(ke)
 
 
-def dem_result(case, model, frames: ParticleFrames, snapshot_paths: list[Path], log) -> ModelResult:
-    """The :class:`ModelResult` of a finished run of ``model`` (a :class:`DemModel`)."""
+def dem_result(case, model, snapshots: tuple[ParticleFrames, list[Path]], log) -> ModelResult:
+    """The :class:`ModelResult` of a finished run of ``model`` (a :class:`DemModel`); ``snapshots``
+    its (frames, snapshot files)."""
+    frames, snapshot_paths = snapshots
     import xarray as xr
 
     eng, setup, s, info = model.engine, model.setup, model.settings, model.records
