@@ -13,6 +13,13 @@ A model given to :class:`Simulation` offers (:class:`SteppingModel`):
 - ``checkpoint_arrays()``: every array needed to continue (the records are added by the loop);
 - ``rate_text(steps, wall_s)``: the progress bar's rate.
 
+The driver (:mod:`drumflow.run.driver`) also uses: ``settings`` (with ``resume``, ``threads``,
+``progress``), ``records``, ``stop_error``, ``start_fresh(log)``, ``resume(arrays, records, source)``,
+``schedules()`` (the snapshot and checkpoint intervals, in simulated time or in steps),
+``snapshot_kind`` ("fields" or "particles") with ``snapshot()`` and, for fields, ``monitors()`` (the
+steady-state test's series) or, for particles, ``snapshot_index()``, and ``finish_log(log, steps,
+wall_s)``.
+
 Callbacks (:class:`Callback`) have a schedule: an interval of simulated time (the continuum's field
 outputs, whose instants the steps land on, and its checkpoints) or of steps (the DEM's snapshots and
 checkpoints). After every chunk the loop runs the callbacks that are due, in order.
@@ -30,7 +37,7 @@ import signal
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Protocol
+from typing import Callable, Protocol
 
 from drumflow.core.result import RunStopped
 from drumflow.run.checkpoint import write_checkpoint
@@ -234,7 +241,3 @@ class Simulation:
         self.log.info(message)
         raise RunInterrupted(message)
 
-
-def records_value(records: dict, key: str, default: Any) -> Any:
-    """``records[key]``, set to ``default`` when absent."""
-    return records.setdefault(key, default)
