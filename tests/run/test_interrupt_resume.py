@@ -74,34 +74,30 @@ def _finish(case: Path, out: Path, *extra: str) -> dict:
     return {k: v for k, v in metrics.items() if k not in WALL_CLOCK}
 
 
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
-def test_dem_resumes_bit_identically_after_a_signal(tmp_path, sig):
-    case = _case_file(tmp_path, DEM_CASE, "dem")
+def _interrupted_run_resumes_to_the_same_end(tmp_path: Path, data: dict, sig: int, writes: int, snapshots: str) -> None:
+    """Run ``data`` whole; run it again, signalled with ``sig`` after ``writes`` checkpoints, and
+    resume it: the metrics and every snapshot file's arrays are equal, bit for bit."""
+    case = _case_file(tmp_path, data, "case")
     reference = _finish(case, tmp_path / "whole")
-    stopped = _interrupt_after_checkpoints(case, tmp_path / "cut", sig, writes=3)
+    stopped = _interrupt_after_checkpoints(case, tmp_path / "cut", sig, writes)
     assert stopped.returncode == 130, stopped.stderr
     assert "Traceback" not in stopped.stderr and "--resume" in stopped.stderr
     assert not (tmp_path / "cut" / "metrics.json").exists()
     resumed = _finish(case, tmp_path / "cut", "--resume")
     assert resumed == reference
-    for whole in sorted((tmp_path / "whole" / "particles").glob("snapshot_*.npz")):
-        with np.load(whole) as a, np.load(tmp_path / "cut" / "particles" / whole.name) as b:
+    for whole in sorted((tmp_path / "whole" / snapshots).glob("*.npz")):
+        with np.load(whole) as a, np.load(tmp_path / "cut" / snapshots / whole.name) as b:
             for key in a.files:
                 np.testing.assert_array_equal(a[key], b[key], err_msg=f"{whole.name}: {key}")
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM])
+def test_dem_resumes_bit_identically_after_a_signal(tmp_path, sig):
+    _interrupted_run_resumes_to_the_same_end(tmp_path, DEM_CASE, sig, writes=3, snapshots="particles")
 
 
 def test_continuum_resumes_to_identical_fields_after_sigint(tmp_path):
-    case = _case_file(tmp_path, CONTINUUM_CASE, "continuum")
-    reference = _finish(case, tmp_path / "whole")
-    stopped = _interrupt_after_checkpoints(case, tmp_path / "cut", signal.SIGINT, writes=4)
-    assert stopped.returncode == 130, stopped.stderr
-    assert not (tmp_path / "cut" / "metrics.json").exists()
-    resumed = _finish(case, tmp_path / "cut", "--resume")
-    assert resumed == reference
-    for whole in sorted((tmp_path / "whole" / "snapshots").glob("fields_*.npz")):
-        with np.load(whole) as a, np.load(tmp_path / "cut" / "snapshots" / whole.name) as b:
-            for key in a.files:
-                np.testing.assert_array_equal(a[key], b[key], err_msg=f"{whole.name}: {key}")
+    _interrupted_run_resumes_to_the_same_end(tmp_path, CONTINUUM_CASE, signal.SIGINT, writes=4, snapshots="snapshots")
 
 
 def test_resume_without_a_checkpoint_stops_with_one_line(tmp_path):

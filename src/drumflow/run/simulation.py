@@ -155,9 +155,6 @@ class Simulation:
         self.records["wall_s"] = self._wall_before + time.perf_counter() - self._wall0
         write_checkpoint(self.checkpoint_path, self.model.checkpoint_arrays(), self.records)
 
-    def checkpoint_callback(self, schedule, when_finished: bool = True) -> Callback:
-        return Callback("checkpoint", schedule, lambda sim: sim.save_checkpoint(), when_finished=when_finished)
-
     def start_fresh(self) -> None:
         """At the first instant of a new run: the outputs due now, then the first checkpoint."""
         self._wall0 = time.perf_counter()
