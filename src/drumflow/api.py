@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from drumflow import __version__
-from drumflow.case import Case, load_case
+from drumflow.case import Case, CaseError, load_case
 from drumflow.core.files import RunLog, atomic_write_text, clean_stale_temporaries, write_json, write_netcdf
 from drumflow.measure.measure import analyse_source
 from drumflow.models.analytic.model import analytic_answers, analytic_metrics, regime_summary
@@ -45,19 +45,23 @@ def resolve(case: Case | str | Path | None) -> Case:
     return load_case(case)
 
 
-def run(case: Case | str | Path | None = None, out: str | Path | None = None, resume: bool | None = None) -> RunOutput:
+def run(case: Case | str | Path | None = None, out: str | Path | None = None, resume: bool = False) -> RunOutput:
     """Run a case on its model and write the result folder.
 
     Args:
         case: a :class:`Case`, a path to a case TOML, or ``None`` for the built-in default case.
         out: the result folder; default ``case.output.directory``.
-        resume: continue from the folder's checkpoint (stepping models); ``None`` keeps the case's
-            own ``resume`` setting. Without a checkpoint the run stops with one line.
+        resume: continue from the folder's checkpoint (:func:`with_resume`); otherwise the case's
+            own ``resume`` setting holds. Without a checkpoint the run stops with one line.
 
     Every file is written atomically; ``log.txt`` is written also when the model fails.
     ``metrics.json`` is written only by a run that reached its end.
     """
-    case = _with_run_options(resolve(case), out, resume)
+    case = resolve(case)
+    if resume:
+        case = with_resume(case)
+    if out is not None:  # the resolved case records where it was written
+        case = case.model_copy(update={"output": case.output.model_copy(update={"directory": str(out)})})
     directory = Path(case.output.directory)
     directory.mkdir(parents=True, exist_ok=True)
     clean_stale_temporaries(directory)
@@ -66,8 +70,7 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None, re
     atomic_write_text(directory / "case.toml", case.to_toml())
     start = time.perf_counter()
     try:
-        if directory.joinpath("metrics.json").exists():  # a finished run's metrics, about to be replaced
-            directory.joinpath("metrics.json").unlink()
+        (directory / "metrics.json").unlink(missing_ok=True)  # a finished run's metrics, about to be replaced
         result = run_model(case, log)
         wall_time_s = time.perf_counter() - start
         metrics = {"drumflow_version": __version__, "model": case.model.kind}
@@ -94,17 +97,14 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None, re
     return RunOutput(directory=directory, metrics=metrics)
 
 
-def _with_run_options(case: Case, out, resume) -> Case:
-    """The case with the result folder ``out`` and the stepping model's ``resume`` set, when given."""
-    if out is not None:  # the resolved case records where it was written
-        case = case.model_copy(update={"output": case.output.model_copy(update={"directory": str(out)})})
-    if resume is not None:
-        kind = case.model.kind
-        settings = getattr(case.model, kind, None)
-        if settings is not None and hasattr(settings, "resume"):
-            case = case.model_copy(update={"model": case.model.model_copy(
-                update={kind: settings.model_copy(update={"resume": bool(resume)})})})
-    return case
+def with_resume(case: Case) -> Case:
+    """The case with its model's ``resume`` setting on (what ``drumflow run --resume`` does);
+    a model without checkpoints refuses with :class:`CaseError`."""
+    settings = getattr(case.model, case.model.kind, None)
+    if settings is None or "resume" not in type(settings).model_fields:
+        raise CaseError(f"--resume: the {case.model.kind!r} model has no checkpoints to resume from")
+    model = case.model.model_copy(update={case.model.kind: settings.model_copy(update={"resume": True})})
+    return case.model_copy(update={"model": model})
 
 
 def _measure_result(result, case: Case, metrics: dict, log):

@@ -170,17 +170,16 @@ def run(
     """Run a case on its model and write the result folder."""
     try:
         resolved = _api().resolve(case)
-        if resume:
-            resolved = with_resume(resolved)
     except CaseError as exc:
         _fail(str(exc))
     try:
-        output = _api().run(resolved, out)
+        output = _api().run(resolved, out, resume=resume)
     except FileNotFoundError as exc:  # --resume without a checkpoint (CheckpointMissing), a missing file
         _fail(_os_error_text(exc) if exc.filename else str(exc))
     except ValueError as exc:
-        # an input problem found at set-up, e.g. the DEM's FillError (the charge cannot be placed): a
-        # ValueError, caught as one, since naming it would import the DEM package (Numba) for every command
+        # an input problem found before any step: --resume on a model without checkpoints (CaseError),
+        # the DEM's FillError (the charge cannot be placed; caught as the ValueError it is, since
+        # naming it would import the DEM package, Numba, for every command)
         _fail(str(exc))
     except RunStopped as exc:
         _fail(str(exc), code=RUN_STOPPED)
@@ -192,15 +191,6 @@ def run(
         if key in metrics:
             typer.echo(f"  {key} = {metrics[key]:.4g}")
     typer.echo(f"result folder: {output.directory}  (metrics.json, figures/, report.html)")
-
-
-def with_resume(case):
-    """The case with its model's ``resume`` setting on; models without checkpoints refuse."""
-    settings = getattr(case.model, case.model.kind, None)
-    if settings is None or "resume" not in type(settings).model_fields:
-        raise CaseError(f"--resume: the {case.model.kind!r} model has no checkpoints to resume from")
-    model = case.model.model_copy(update={case.model.kind: settings.model_copy(update={"resume": True})})
-    return case.model_copy(update={"model": model})
 
 
 @app.command()

@@ -1,4 +1,4 @@
-"""Figures of a DEM run (makers for :class:`drumflow.core.result.ModelResult.figures`).
+"""Figures of a DEM run (the drawings its FigureRequests ask for, :mod:`drumflow.report.model_figures`).
 
 * ``dem_end_view``: the last snapshot seen along the drum axis (from +z): particle centres on the
   x-y plane coloured by speed |v| [m/s], the drum circle, the lifters at that time, and the
@@ -17,39 +17,20 @@ import math
 from pathlib import Path
 
 import numpy as np
+from matplotlib.patches import Circle, Polygon
+
+from drumflow.report.figures import new_figure, save_figure
 
 #: most particles drawn in the end view
 MAX_POINTS = 50_000
 
 
-def snapshot_kinetic_energy(paths, density: float) -> tuple[np.ndarray, np.ndarray]:
-    """(time [s], kinetic energy [J]) of the charge at each snapshot file (translation + rotation of
-    spheres of the given density)."""
-    t, ke = [], []
-    for p in paths:
-        with np.load(p) as z:
-            a = z["radius"]
-            m = density * 4.0 / 3.0 * math.pi * a**3
-            e = 0.5 * np.sum(m * np.sum(z["velocity"] ** 2, axis=1))
-            e += 0.5 * np.sum(0.4 * m * a * a * np.sum(z["angular_velocity"] ** 2, axis=1))
-            t.append(float(z["time"]))
-            ke.append(float(e))
-    return np.array(t), np.array(ke)
-
-
-def draw_end_view(path: Path, dpi: int, snapshot: Path, radius_m: float, omega_rad_s: float, speed_rpm: float,
+def draw_end_view(path: Path, dpi: int, frame, radius_m: float, omega_rad_s: float, speed_rpm: float,
                   chord=None, angle_deg: float | None = None, lifters=None) -> None:
-    """The end-view figure (module docstring); ``chord`` a :class:`drumflow.measure.surface.ChordFit`
-    in drum coordinates (x, y about the axis), ``lifters`` (count, height, thickness) or None."""
-    from matplotlib.patches import Circle, Polygon
-
-    from drumflow.report.figures import new_figure, save_figure
-
-    with np.load(snapshot) as z:
-        pos = np.array(z["position"])
-        vel = np.array(z["velocity"])
-        rad = np.array(z["radius"])
-        t = float(z["time"])
+    """The end-view figure (module docstring) of ``frame`` (a :class:`drumflow.core.frames.Frame`);
+    ``chord`` a :class:`drumflow.measure.surface.ChordFit` in drum coordinates (x, y about the
+    axis), ``lifters`` (count, height, thickness) or None."""
+    pos, vel, rad, t = frame.position, frame.velocity, frame.radius, float(frame.time)
     if pos.shape[0] > MAX_POINTS:
         keep = np.random.default_rng(0).choice(pos.shape[0], MAX_POINTS, replace=False)
         pos, vel, rad = pos[keep], vel[keep], rad[keep]
@@ -97,8 +78,6 @@ def draw_end_view(path: Path, dpi: int, snapshot: Path, radius_m: float, omega_r
 def draw_time_series(path: Path, dpi: int, torque_t: np.ndarray, torque: np.ndarray, ke_t: np.ndarray,
                      ke: np.ndarray, omega_rad_s: float) -> None:
     """Torque on the drum and kinetic energy against time (module docstring)."""
-    from drumflow.report.figures import new_figure, save_figure
-
     fig = new_figure(7.0, 5.0)
     ax1 = fig.add_subplot(2, 1, 1)
     ax1.plot(torque_t, torque, lw=1.0)

@@ -18,7 +18,7 @@ def _end_view(path: Path, dpi: int, data: dict, measurement) -> str:
     surf = getattr(measurement, "surface", None)
     chord = surf.chord if surf is not None else None
     angle = float(surf.angle_fit_deg) if surf is not None else None
-    dem_figures.draw_end_view(path, dpi, data["snapshot"], data["radius_m"], data["omega_rad_s"], data["speed_rpm"],
+    dem_figures.draw_end_view(path, dpi, data["frame"], data["radius_m"], data["omega_rad_s"], data["speed_rpm"],
                               chord=chord, angle_deg=angle, lifters=data["lifters"])
     return ("End view of the last snapshot: particle centres projected on the drum cross-section, coloured by "
             "speed; dashed: the measured mid-chord free surface (second half of the run)"

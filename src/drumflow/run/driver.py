@@ -17,7 +17,7 @@ from drumflow.core.result import ModelResult
 from drumflow.run.checkpoint import CHECKPOINT_NAME, checkpoint_to_resume, read_checkpoint
 from drumflow.run.simulation import Callback, IterationInterval, Simulation, TimeInterval
 from drumflow.run.snapshots import (FIELD_SNAPSHOTS, PARTICLE_SNAPSHOTS, load_field_snapshots,
-                                    load_particle_snapshots, particle_snapshot_paths, write_field_snapshot,
+                                    load_particle_snapshots, write_field_snapshot,
                                     write_particle_snapshot)
 from drumflow.run.steady import SteadyState
 
@@ -36,7 +36,6 @@ def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
     if result_function is None:  # a model without time steps
         return model_class(case, log)
     out = Path(case.output.directory)
-    ckpt = out / CHECKPOINT_NAME
     chosen = settings if settings is not None else getattr(case.model, kind, None)
     resume_from = checkpoint_to_resume(out) if getattr(chosen, "resume", False) else None  # before any work
     model = model_class(case, settings, log)
@@ -47,8 +46,7 @@ def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
         log.info(f"{kind}: resumed from {resume_from} at t = {model.time:.6g} s (step {model.steps})")
     else:
         model.start_fresh(log)
-    sim = Simulation(model, model.records, callbacks(model, out, log), ckpt, log, progress=model.settings.progress,
-                     stop_error=model.stop_error)
+    sim = Simulation(model, callbacks(model, out, log), out / CHECKPOINT_NAME, log, progress=model.settings.progress)
     if resume_from is None:
         sim.start_fresh()
     sim.run()
@@ -58,11 +56,10 @@ def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
 
 def read_snapshots(model, out: Path):
     """The run's snapshots, read back for its result: (times, name -> (T, ny, nx)) of the field
-    snapshots, or (frames, paths) of the particle snapshots."""
+    snapshots, or the particle snapshots' frames."""
     if model.snapshot_kind == "fields":
         return load_field_snapshots(out / FIELD_SNAPSHOTS, int(model.records["n_out"]))
-    pdir = out / PARTICLE_SNAPSHOTS
-    return load_particle_snapshots(pdir), particle_snapshot_paths(pdir)
+    return load_particle_snapshots(out / PARTICLE_SNAPSHOTS)
 
 
 def callbacks(model, out: Path, log) -> list[Callback]:

@@ -9,12 +9,12 @@ A model given to :class:`Simulation` offers (:class:`SteppingModel`):
   nor the step count (the continuum: one step, shortened to land on ``until_time_s``; the DEM: whole
   steps up to ``until_step``); returns nothing;
 - ``check()``: None when the state is sound, else the reason to stop with its likely cause;
-- ``done(records)``: whether the run has reached its end;
+- ``done()``: whether the run has reached its end;
 - ``checkpoint_arrays()``: every array needed to continue (the records are added by the loop);
 - ``rate_text(steps, wall_s)``: the progress bar's rate.
 
 The driver (:mod:`drumflow.run.driver`) also uses: ``settings`` (with ``resume``, ``threads``,
-``progress``), ``records``, ``stop_error``, ``start_fresh(log)``, ``resume(arrays, records, source)``,
+``progress``), ``start_fresh(log)``, ``resume(arrays, records, source)``,
 ``schedules()`` (the snapshot and checkpoint intervals, in simulated time or in steps),
 ``snapshot_kind`` ("fields" or "particles") with ``snapshot()`` and, for fields, ``monitors()`` (the
 steady-state test's series) or, for particles, ``snapshot_index()``, and ``finish_log(log, steps,
@@ -56,12 +56,14 @@ class SteppingModel(Protocol):
     time: float
     steps: int
     stop_time_s: float
+    records: dict
+    stop_error: type[RunStopped]
 
     def advance(self, until_time_s: float, until_step: int) -> None: ...
 
     def check(self) -> str | None: ...
 
-    def done(self, records: dict) -> bool: ...
+    def done(self) -> bool: ...
 
     def checkpoint_arrays(self) -> dict: ...
 
@@ -111,7 +113,7 @@ class Callback:
     _next_time: float = field(default=math.nan, init=False)
 
     def due(self, sim: "Simulation") -> bool:
-        if not self.when_finished and sim.model.done(sim.records):
+        if not self.when_finished and sim.model.done():
             return False
         s = self.schedule
         if isinstance(s, IterationInterval):
@@ -132,22 +134,22 @@ class Callback:
 class Simulation:
     """Runs ``model`` to its end with ``callbacks``; ``checkpoint_path`` keeps the last good state.
 
-    ``records`` is the run's JSON-able record (series the callbacks append to, counters); it is saved
-    with every checkpoint and restored from it on resume.
+    ``model.records`` is the run's JSON-able record (series the callbacks append to, counters); it
+    is saved with every checkpoint and restored from it on resume. The guard's stop raises
+    ``model.stop_error`` (a :class:`RunStopped`).
     """
 
-    def __init__(self, model: SteppingModel, records: dict, callbacks: list[Callback], checkpoint_path: Path,
-                 log, progress: bool = True, stop_error: type[RunStopped] = RunStopped):
+    def __init__(self, model: SteppingModel, callbacks: list[Callback], checkpoint_path: Path, log,
+                 progress: bool = True):
         self.model = model
-        self.records = records
+        self.records = model.records
         self.callbacks = callbacks
         self.checkpoint_path = Path(checkpoint_path)
         self.log = log
         self.progress = progress
-        self.stop_error = stop_error
         self._signal: int | None = None
         self._wall0 = 0.0
-        self._wall_before = float(records.get("wall_s", 0.0))
+        self._wall_before = float(self.records.get("wall_s", 0.0))
 
     # -------------------------------------------------------------- checkpoints
     def save_checkpoint(self) -> None:
@@ -204,7 +206,7 @@ class Simulation:
             with simulated_time_progress(self.progress, model.label) as bar:
                 task = bar.add_task(model.label, total=model.stop_time_s, completed=model.time, rate="")
                 last_update = 0.0
-                while not model.done(self.records):
+                while not model.done():
                     if any(cb.due(self) for cb in aligned):  # an instant reached without a step (resume)
                         self._run_due(aligned)
                         continue
@@ -214,12 +216,12 @@ class Simulation:
                     if reason is not None:
                         self.log.info(f"{model.label}: STOPPED: {reason}; the last good checkpoint "
                                       f"{self.checkpoint_path} is kept")
-                        raise self.stop_error(reason + f" (the last good checkpoint {self.checkpoint_path} is kept)")
+                        raise model.stop_error(reason + f" (the last good checkpoint {self.checkpoint_path} is kept)")
                     self._run_due(self.callbacks)
                     if self._signal is not None:
                         self._stop_on_signal()
                     now = time.perf_counter()
-                    if now - last_update > 0.25 or model.done(self.records):
+                    if now - last_update > 0.25 or model.done():
                         last_update = now
                         bar.update(task, completed=min(model.time, model.stop_time_s),
                                    rate=model.rate_text(model.steps - step0, now - self._wall0))

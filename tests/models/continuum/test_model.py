@@ -115,7 +115,7 @@ def test_interrupted_and_resumed_equals_uninterrupted(full_run, tmp_path, monkey
     assert int(arrays["steps"]) == halfway and 0.05 < float(arrays["time"]) < 0.2
     assert "SIGINT at t =" in (tmp_path / "broken" / "log.txt").read_text()
 
-    from drumflow.cli import with_resume   # what `drumflow run --resume` does
+    from drumflow.api import with_resume   # what `drumflow run --resume` does
 
     resumed = api.run(with_resume(case))
     assert resumed.metrics["simulated_time_s"] == pytest.approx(0.2)

@@ -330,16 +330,17 @@ class ContinuumModel:
     def check(self) -> str | None:
         return guard(self.setup, self._last_dt, float(self.records["mass0"]))
 
-    def stop_time(self, records: dict) -> float:
-        s = self.settings
+    def stop_time(self) -> float:
+        s, records = self.settings, self.records
         if s.stop_at_steady and records["steady_detected_s"] is not None:
             return min(s.duration_s, records["steady_detected_s"] + s.steady_settle_s)
         return s.duration_s
 
-    def done(self, records: dict) -> bool:
+    def done(self) -> bool:
         eps = 1e-9 * self.settings.output_interval_s
         t = self.solver.state.time
-        return bool(records["times"]) and t >= self.stop_time(records) - eps and records["times"][-1] >= t - eps
+        times = self.records["times"]
+        return bool(times) and t >= self.stop_time() - eps and times[-1] >= t - eps
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         return checkpoint_arrays(self.solver.state)

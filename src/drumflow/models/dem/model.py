@@ -259,7 +259,7 @@ class DemModel:
             return self._reason
         return guard(self.engine, self.setup, self.case, self.ke_bound)
 
-    def done(self, records: dict) -> bool:
+    def done(self) -> bool:
         return self.engine.step >= self.total_steps
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:

@@ -6,7 +6,6 @@ spin-up) and the figures asked for, from the engine and the run's snapshots (rea
 from __future__ import annotations
 
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -34,10 +33,9 @@ def snapshot_kinetic_energy(frames: ParticleFrames, density: float) -> tuple[np.
     return np.array(t), np.array(ke)
 
 
-def dem_result(case, model, snapshots: tuple[ParticleFrames, list[Path]], log) -> ModelResult:
-    """The :class:`ModelResult` of a finished run of ``model`` (a :class:`DemModel`); ``snapshots``
-    its (frames, snapshot files)."""
-    frames, snapshot_paths = snapshots
+def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
+    """The :class:`ModelResult` of a finished run of ``model`` (a :class:`DemModel`); ``frames`` its
+    snapshots."""
     import xarray as xr
 
     eng, setup, s, info = model.engine, model.setup, model.settings, model.records
@@ -63,10 +61,10 @@ def dem_result(case, model, snapshots: tuple[ParticleFrames, list[Path]], log) -
     figures: dict[str, FigureRequest] = {}
     lift = s.lifters
     lifters = (lift.count, lift.height_m, lift.thickness_m) if lift.count else None
-    if snapshot_paths:
+    if frames.frames:
         rpm = omega * 30.0 / math.pi
         figures["dem_end_view"] = FigureRequest("dem_end_view", dict(
-            snapshot=snapshot_paths[-1], radius_m=case.drum.radius_m, omega_rad_s=omega, speed_rpm=rpm,
+            frame=frames.frames[-1], radius_m=case.drum.radius_m, omega_rad_s=omega, speed_rpm=rpm,
             lifters=lifters))
     figures["dem_time_series"] = FigureRequest("dem_time_series", dict(
         time=tl[:, 0], torque=tl[:, 1], ke_time=ke_t, ke=ke, omega=omega))
