@@ -9,6 +9,17 @@ absorbs the JIT compilation. Prints the processor, the thread counts, particle-s
 and ends with one JSON line.
 
     /work/venv/bin/python benchmarks/dem_glass20k.py [--steps 5000] [--rebuild-cache]
+    /work/venv/bin/python benchmarks/dem_glass20k.py --memory
+
+``--memory``: the resident memory (VmRSS, peak VmHWM, MB = 1e6 bytes) of the glass20k charge and of
+200,000 particles of the same material and sizes in a drum 10x longer (L 300 mm), each in a fresh
+subprocess on 1 thread: the interpreter after ``import numpy``, after ``import drumflow, numba``,
+after the JIT (a 100-particle engine of the same laws advanced and rebuilt), after building the
+N-particle engine and advancing it 50 steps (with one carrying rebuild), the engine's arrays by group
+(bytes per particle), the snapshot writes (streamed: RSS after the first and after the last) and the
+end-of-run read-back of the frames. The particles are placed (``initial_state``), not settled: the
+arrays are sized by N and the list pairs, which the placement lattice gives about as many of as a
+settled bed (the settled cache's count is printed beside it when present). See benchmarks/dem_memory.md.
 
 Reference (issue 3): LIGGGHTS 3.8.0 runs this case at about 4.0e6 particle-steps/s on one core of
 the same machine; benchmarks/liggghts_glass20k/in.glass20k is the matching LIGGGHTS input.
@@ -22,28 +33,54 @@ import json
 import os
 import platform
 import resource
+import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
 
-import drumflow  # noqa: F401  (first: it picks Numba's threading layer before any launch)
-import numba
-from drumflow.case import build_case
-from drumflow.case.dem import DemSettings
-from drumflow.core.files import RunLog, atomic_path
-from drumflow.models.dem.engine import Engine
-from drumflow.models.dem.model import build_setup, filled_engine
+def _status_mb(key: str) -> float:
+    """``key`` (VmRSS, VmHWM) of /proc/self/status in MB (1e6 bytes); nan where unreadable."""
+    try:
+        with open("/proc/self/status") as fh:
+            for line in fh:
+                if line.startswith(key + ":"):
+                    return int(line.split()[1]) * 1024 / 1e6
+    except OSError:
+        pass
+    return float("nan")
+
+
+#: VmRSS [MB] as the imports go (read by --memory-one, which runs in a fresh interpreter)
+IMPORT_RSS_MB = {"interpreter": _status_mb("VmRSS")}
+
+import numpy as np  # noqa: E402
+
+IMPORT_RSS_MB["numpy"] = _status_mb("VmRSS")
+
+import drumflow  # noqa: E402,F401  (first: it picks Numba's threading layer before any launch)
+import numba  # noqa: E402
+
+IMPORT_RSS_MB["numba"] = _status_mb("VmRSS")
+
+from drumflow.case import build_case  # noqa: E402
+from drumflow.case.dem import DemSettings  # noqa: E402
+from drumflow.core.files import RunLog, atomic_path  # noqa: E402
+from drumflow.models.dem.engine import Engine  # noqa: E402
+from drumflow.models.dem.model import build_setup, filled_engine, initial_state, snapshot_arrays  # noqa: E402
+from drumflow.run.snapshots import load_particle_snapshots, write_particle_snapshot  # noqa: E402
+
+IMPORT_RSS_MB["dem_modules"] = _status_mb("VmRSS")
 
 HERE = Path(__file__).resolve().parent
 CACHE = HERE / ".cache" / "glass20k_settled.npz"
 N_PARTICLES = 19_782
 
 
-def make_case():
+def make_case(length_m: float = 0.030):
     return build_case({
-        "drum": {"radius_m": 0.075, "length_m": 0.030, "end_walls": "rotating"},
+        "drum": {"radius_m": 0.075, "length_m": length_m, "end_walls": "rotating"},
         "material": {"name": "glass", "particle_diameter_m": 0.002, "particle_density_kg_m3": 2363.0,
                      "youngs_modulus_pa": 5e6, "poisson_ratio": 0.3, "restitution_coefficient": 0.9,
                      "sliding_friction": 0.5, "wall_friction": 0.6, "rolling_friction": 0.1},
@@ -52,10 +89,10 @@ def make_case():
     })
 
 
-def make_settings():
+def make_settings(particle_count: int = N_PARTICLES, threads: int | None = None):
     return DemSettings(normal_law="hertz", tangential_law="mindlin", rolling_law="cdt", time_step_s=2e-5,
-                       neighbour_skin_m=1e-3, particle_count=N_PARTICLES, settle_max_time_s=1.0,
-                       settle_kinetic_energy_ratio=1e-4, progress=False)
+                       neighbour_skin_m=1e-3, particle_count=particle_count, settle_max_time_s=1.0,
+                       settle_kinetic_energy_ratio=1e-4, progress=False, threads=threads)
 
 
 def settled_engine(rebuild: bool):
@@ -82,11 +119,23 @@ def settled_engine(rebuild: bool):
     return eng, "settled now"
 
 
+def engine_groups(eng) -> dict[str, int]:
+    """Bytes of the engine's arrays by group: the particle state (position, velocity, angular
+    velocity, radius, mass, inverse mass and inertia, tag, id), the forces (force, torque), the
+    neighbour list (row_start, partner, active, the pair history), the wall and lifter springs, and the
+    rest (x_ref and disp2 of the rebuild test, overlap_ratio, wall_torque, the slabs, the geometry)."""
+    groups = {
+        "particle_state": list(eng.state.arrays().values()),
+        "forces": [eng.force, eng.torque],
+        "neighbour_list": [eng.row_start, eng.partner, eng.active, eng.history],
+        "wall_history": [eng.wall_history, eng._lifter_history()],
+        "rest": [eng.x_ref, eng.disp2, eng.overlap_ratio, eng.wall_torque, eng.slab_start, eng.geom],
+    }
+    return {k: int(sum(a.nbytes for a in v)) for k, v in groups.items()}
+
+
 def engine_bytes(eng) -> int:
-    arrays = [eng.force, eng.torque, eng.wall_history, eng.history, eng.row_start, eng.partner, eng.active,
-              eng.x_ref, eng.disp2, eng.overlap_ratio, eng.wall_torque, eng.slab_start]
-    arrays += list(eng.state.arrays().values())
-    return int(sum(a.nbytes for a in arrays))
+    return sum(engine_groups(eng).values())
 
 
 def timed(threads: int, steps: int, rebuild: bool) -> dict:
@@ -121,6 +170,212 @@ def trajectory_digest(steps: int, rebuild: bool) -> dict:
             "kinetic_energy_j": eng.kinetic_energy()}
 
 
+# ---------------------------------------------------------------------- memory (--memory)
+#: the larger charge of --memory: the glass20k material and sizes in a drum 10x longer
+N_LARGE = 200_000
+#: snapshots of a default run (duration_s 2 s, snapshot_interval_s 0.05 s: t = 0, 0.05, ..., 2)
+DEFAULT_FRAMES = int(round(DemSettings().duration_s / DemSettings().snapshot_interval_s)) + 1
+
+
+def _reset_peak() -> bool:
+    """Reset VmHWM to the current RSS (Linux: ``5`` to /proc/self/clear_refs); False where refused."""
+    try:
+        with open("/proc/self/clear_refs", "w") as fh:
+            fh.write("5")
+        return True
+    except OSError:
+        return False
+
+
+def _jit_cache_counts() -> tuple[int, int]:
+    """(cache hits, cache misses = compilations) of the DEM package's Numba dispatchers so far."""
+    from numba.core.dispatcher import Dispatcher
+
+    seen, hits, misses = set(), 0, 0
+    for name, mod in list(sys.modules.items()):
+        if not name.startswith("drumflow.models.dem"):
+            continue
+        for v in vars(mod).values():
+            if isinstance(v, Dispatcher) and id(v) not in seen:
+                seen.add(id(v))
+                hits += sum(v.stats.cache_hits.values())
+                misses += sum(v.stats.cache_misses.values())
+    return hits, misses
+
+
+def _frame_bytes(frames) -> int:
+    return int(sum(a.nbytes for f in frames for a in (f.id, f.position, f.velocity, f.radius, f.type, f.omega)
+                   if a is not None))
+
+
+def snapshot_stream(eng, count: int) -> dict:
+    """Write ``count`` particle snapshots of ``eng`` as a run's snapshot callback does (npz, vtp and
+    the pvd index, one after the other) into a temporary folder, then read them back as the driver
+    does for the result (:func:`load_particle_snapshots`): RSS after the first and the last write,
+    the peak of the writes, and the read-back's RSS growth and frame bytes."""
+    out: dict = {"count": count}
+    with tempfile.TemporaryDirectory(prefix="dem_memory_") as tmp:
+        folder = Path(tmp)
+        entries: list = []
+        out["rss_before_mb"] = _status_mb("VmRSS")
+        _reset_peak()
+        t0 = time.perf_counter()
+        for k in range(count):
+            arrays = snapshot_arrays(eng)
+            arrays["time"] = np.array(k * DemSettings().snapshot_interval_s)
+            write_particle_snapshot(folder, k, arrays, entries)
+            del arrays
+            if k == 0:
+                out["rss_after_first_mb"] = _status_mb("VmRSS")
+        out["write_s"] = time.perf_counter() - t0
+        out["rss_after_last_mb"] = _status_mb("VmRSS")
+        out["write_peak_mb"] = _status_mb("VmHWM")
+        out["npz_mb"] = sum(f.stat().st_size for f in folder.glob("snapshot_*.npz")) / 1e6
+        out["vtp_mb"] = sum(f.stat().st_size for f in folder.glob("particles_*.vtp")) / 1e6
+        _reset_peak()
+        before = _status_mb("VmRSS")
+        frames = load_particle_snapshots(folder)
+        out["read_growth_mb"] = _status_mb("VmRSS") - before
+        out["read_peak_growth_mb"] = _status_mb("VmHWM") - before
+        out["frame_bytes_mb"] = _frame_bytes(frames) / 1e6
+        out["frame_bytes_per_particle"] = _frame_bytes(frames.frames[:1]) / eng.state.n
+        del frames
+    return out
+
+
+def memory_one(n: int, frames: int) -> dict:
+    """The RSS stages of one charge of ``n`` particles (run in a fresh interpreter, 1 thread)."""
+    numba.set_num_threads(1)
+    rss = dict(IMPORT_RSS_MB)
+    # Numba's compiler and LLVM brought up: one trivial function compiled
+    numba.njit(lambda x: x + 1)(1)
+    rss["llvm"] = _status_mb("VmRSS")
+    # the JIT: the same laws and walls on 100 particles (compiled, or loaded from Numba's cache)
+    t0 = time.perf_counter()
+    case = make_case()
+    s = make_settings(100, threads=1)
+    tiny = Engine(build_setup(case, s).config, initial_state(case, s))
+    tiny.advance(20)
+    tiny.rebuild(carry=True)
+    tiny.advance(20)
+    snapshot_arrays(tiny)
+    jit_s = time.perf_counter() - t0
+    hits, misses = _jit_cache_counts()
+    del tiny
+    rss["jit"] = _status_mb("VmRSS")
+    peak_jit = _status_mb("VmHWM")
+    reset = _reset_peak()
+    # the charge: placed in the lower drum, not settled
+    length = 0.030 * max(1, round(n / N_PARTICLES))
+    case = make_case(length)
+    s = make_settings(n, threads=1)
+    setup = build_setup(case, s)
+    t0 = time.perf_counter()
+    state = initial_state(case, s)
+    rss["placed"] = _status_mb("VmRSS")
+    eng = Engine(setup.config, state)
+    del state
+    rss["engine"] = _status_mb("VmRSS")
+    eng.advance(25)
+    eng.rebuild(carry=True)  # a carrying rebuild (old and new list side by side), as in a run
+    eng.advance(25)
+    run_s = time.perf_counter() - t0
+    rss["ran"] = _status_mb("VmRSS")
+    peak = _status_mb("VmHWM")
+    groups = engine_groups(eng)
+    out = {"n": eng.state.n, "drum_length_m": length, "threads": numba.get_num_threads(),
+           "rss_mb": rss, "peak_jit_mb": peak_jit, "peak_engine_mb": peak if reset else float("nan"),
+           "peak_process_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss * 1024 / 1e6,
+           "jit_s": jit_s, "jit_cache_hits": hits, "jit_compiled": misses, "engine_s": run_s,
+           "jit_mb": rss["jit"] - rss["dem_modules"], "llvm_mb": rss["llvm"] - rss["dem_modules"],
+           "kernels_mb": rss["jit"] - rss["llvm"], "above_numba_mb": rss["ran"] - rss["numba"],
+           "engine_rss_mb": rss["ran"] - rss["jit"],
+           "arrays_mb": {k: v / 1e6 for k, v in groups.items()},
+           "arrays_total_mb": sum(groups.values()) / 1e6,
+           "bytes_per_particle": {k: v / eng.state.n for k, v in groups.items()},
+           "pairs": int(eng.partner.size), "pairs_per_particle": eng.partner.size / eng.state.n,
+           "contacts": int(eng.active.sum()), "history_width": eng.history_width}
+    out["bytes_per_particle"]["total"] = sum(groups.values()) / eng.state.n
+    out["snapshots"] = snapshot_stream(eng, frames)
+    return out
+
+
+def _table(rows: list[dict]) -> str:
+    head = f"{'':52s}" + "".join(f"{'N = ' + format(r['n'], ','):>16s}" for r in rows)
+    lines = [head]
+
+    def line(label, values, fmt="{:16.1f}"):
+        lines.append(f"{label:52s}" + "".join(fmt.format(v) for v in values))
+
+    stages = [("interpreter (python, stdlib)", "interpreter"), ("after import numpy", "numpy"),
+              ("after import drumflow, numba", "numba"), ("after importing the DEM modules", "dem_modules"),
+              ("after compiling one trivial function (LLVM up)", "llvm"),
+              ("after the JIT (100-particle engine)", "jit"), ("after placing the N particles", "placed"),
+              ("after building the engine (first list)", "engine"), ("after 50 steps + 1 carrying rebuild", "ran")]
+    lines.append("VmRSS [MB]")
+    for label, key in stages:
+        line("  " + label, [r["rss_mb"][key] for r in rows])
+    lines.append("VmHWM [MB]")
+    line("  peak of the JIT phase", [r["peak_jit_mb"] for r in rows])
+    line("  peak of the engine phase (placing, building, steps)", [r["peak_engine_mb"] for r in rows])
+    lines.append("what holds it [MB]")
+    line("  above import drumflow, numba (after the steps)", [r["above_numba_mb"] for r in rows])
+    line("  JIT (RSS growth of the JIT step)", [r["jit_mb"] for r in rows])
+    line("    Numba's compiler and LLVM (a trivial function)", [r["llvm_mb"] for r in rows])
+    line("    the DEM kernels (loaded or compiled)", [r["kernels_mb"] for r in rows])
+    line("  engine phase (RSS growth after the JIT)", [r["engine_rss_mb"] for r in rows])
+    line("  engine arrays (nbytes)", [r["arrays_total_mb"] for r in rows])
+    for k in rows[0]["arrays_mb"]:
+        line(f"    {k}", [r["arrays_mb"][k] for r in rows], "{:16.2f}")
+    lines.append("bytes per particle")
+    for k in rows[0]["bytes_per_particle"]:
+        line(f"  {k}", [r["bytes_per_particle"][k] for r in rows], "{:16.0f}")
+    line("  list pairs per particle", [r["pairs_per_particle"] for r in rows], "{:16.2f}")
+    lines.append("snapshots [MB]")
+    line("  frames written", [r["snapshots"]["count"] for r in rows], "{:16d}")
+    line("  RSS growth from the first to the last write", [r["snapshots"]["rss_after_last_mb"]
+                                                          - r["snapshots"]["rss_after_first_mb"] for r in rows])
+    line("  peak of the writes above the RSS before them", [r["snapshots"]["write_peak_mb"]
+                                                           - r["snapshots"]["rss_before_mb"] for r in rows])
+    line("  read-back: RSS growth", [r["snapshots"]["read_growth_mb"] for r in rows])
+    line("  read-back: frame arrays (nbytes)", [r["snapshots"]["frame_bytes_mb"] for r in rows])
+    line(f"  read-back of a default run ({DEFAULT_FRAMES} frames), frame arrays",
+         [DEFAULT_FRAMES * r["snapshots"]["frame_bytes_per_particle"] * r["n"] / 1e6 for r in rows])
+    return "\n".join(lines)
+
+
+def memory(cpu: str) -> int:
+    """--memory: each charge in a fresh interpreter, the table and one JSON line."""
+    print(f"processor: {cpu}; os.cpu_count() = {os.cpu_count()}; 1 Numba thread; MB = 1e6 bytes", flush=True)
+    rows = []
+    for n, frames in ((N_PARTICLES, DEFAULT_FRAMES), (N_LARGE, 4)):
+        t0 = time.perf_counter()
+        cp = subprocess.run([sys.executable, str(Path(__file__).resolve()), "--memory-one", str(n),
+                             "--frames", str(frames)], stdout=subprocess.PIPE, text=True, check=True)
+        r = json.loads(cp.stdout.strip().splitlines()[-1])
+        rows.append(r)
+        print(f"N = {r['n']:,} (L = {1e3 * r['drum_length_m']:.0f} mm): {time.perf_counter() - t0:.1f} s wall; JIT "
+              f"{r['jit_s']:.1f} s ({r['jit_compiled']} compiled, {r['jit_cache_hits']} from the cache); "
+              f"{r['pairs']:,} list pairs, {r['contacts']:,} contacts; {r['snapshots']['count']} snapshots "
+              f"written in {r['snapshots']['write_s']:.1f} s ({r['snapshots']['npz_mb']:.1f} MB npz, "
+              f"{r['snapshots']['vtp_mb']:.1f} MB vtp)", flush=True)
+    print(_table(rows))
+    settled = None
+    if CACHE.exists():
+        with np.load(CACHE) as z:
+            settled = z["partner"].shape[0] / (z["row_start"].shape[0] - 1)
+        print(f"settled glass20k bed ({CACHE.name}): {settled:.2f} list pairs per particle; placed: "
+              f"{rows[0]['pairs_per_particle']:.2f}")
+    target = 150.0
+    above = rows[0]["above_numba_mb"]
+    print(f"glass20k: {above:.1f} MB above the interpreter with Numba loaded (target <= {target:.0f} MB): "
+          f"{'met' if above <= target else 'NOT met'}")
+    out = {"case": "glass20k_memory", "target_mb": target, "target_met": above <= target,
+           "settled_pairs_per_particle": settled, "runs": rows}
+    print(json.dumps(out))
+    return 0
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--steps", type=int, default=5000)
@@ -128,7 +383,15 @@ def main(argv=None) -> int:
     p.add_argument("--trajectory", type=int, default=0, metavar="STEPS",
                    help="instead of timing: advance STEPS steps on 1 thread from the settled state and print "
                         "the SHA-256 of the particle arrays (a refactor must leave it unchanged)")
+    p.add_argument("--memory", action="store_true",
+                   help="instead of timing: the RSS of the glass20k charge and of 200,000 particles (placed, not "
+                        "settled), each in a fresh subprocess on 1 thread, and what holds it")
+    p.add_argument("--memory-one", type=int, default=0, metavar="N", help=argparse.SUPPRESS)
+    p.add_argument("--frames", type=int, default=DEFAULT_FRAMES, help=argparse.SUPPRESS)
     a = p.parse_args(argv)
+    if a.memory_one:
+        print(json.dumps(memory_one(a.memory_one, a.frames)))
+        return 0
     if a.trajectory:
         print(json.dumps(trajectory_digest(a.trajectory, a.rebuild_cache)))
         return 0
@@ -140,6 +403,8 @@ def main(argv=None) -> int:
                 break
     except OSError:
         pass
+    if a.memory:
+        return memory(cpu)
     n_all = numba.config.NUMBA_NUM_THREADS
     print(f"processor: {cpu}; os.cpu_count() = {os.cpu_count()}; numba threads available: {n_all}; "
           f"threading layer: {numba.config.THREADING_LAYER} (priority {' '.join(numba.config.THREADING_LAYER_PRIORITY)})")
