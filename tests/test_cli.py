@@ -183,17 +183,33 @@ def test_case_reference_in_readme_is_current():
     assert readme_with_reference(text) == text, "run: python -m drumflow.case.reference README.md"
 
 
-def test_a_run_stopped_by_the_guard_exits_1_with_one_line(tmp_path):
-    """A DEM case with a time step of ~17 Rayleigh times diverges while settling: the CLI prints the
-    likely cause on one line (no traceback) and exits with status 1."""
+GUARD_CASE = (
+    '[drum]\nradius_m = 0.02\nlength_m = 0.008\n[material]\nname = "glass"\nparticle_diameter_m = 0.002\n'
+    'youngs_modulus_pa = 5e6\n[operation]\nspeed_rpm = 30\nfill = 0.2\n[model]\nkind = "dem"\n'
+    '[model.dem]\ntime_step_s = {dt}\nduration_s = 0.05\nsettle_max_time_s = 0.05\nprogress = false\n'
+    '[output]\nfigures = false\n'
+)
+
+
+def test_a_time_step_above_the_stable_limit_exits_2_with_one_line(tmp_path):
+    """A DEM case with a time step of ~11 Rayleigh times is refused before any step, naming the limit."""
     case = tmp_path / "bad.toml"
-    case.write_text(
-        '[drum]\nradius_m = 0.02\nlength_m = 0.008\n[material]\nname = "glass"\nparticle_diameter_m = 0.002\n'
-        'youngs_modulus_pa = 5e6\n[operation]\nspeed_rpm = 30\nfill = 0.2\n[model]\nkind = "dem"\n'
-        '[model.dem]\ntime_step_s = 2e-3\nduration_s = 0.2\nsettle_max_time_s = 0.2\nprogress = false\n'
-        '[output]\nfigures = false\n'
-    )
+    case.write_text(GUARD_CASE.format(dt=2e-3))
+    result = runner.invoke(app, ["run", str(case), "--out", str(tmp_path / "r")])
+    assert result.exit_code == 2, result.output
+    lines = [ln for ln in result.output.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("drumflow: error:") and "stable limit" in lines[0]
+
+
+def test_a_run_stopped_by_the_guard_exits_1_with_one_line(tmp_path, monkeypatch):
+    """The guard's stop (here made to fire at the first check: an instability cannot be caused
+    on purpose with a step the case accepts) reaches the CLI as one line and exit status 1."""
+    from drumflow.models.dem import model as dem_model
+
+    monkeypatch.setattr(dem_model, "instability", lambda *args: "runaway kinetic energy (test)")
+    case = tmp_path / "run.toml"
+    case.write_text(GUARD_CASE.format(dt=2e-5))
     result = runner.invoke(app, ["run", str(case), "--out", str(tmp_path / "r")])
     assert result.exit_code == 1, result.output
     lines = [ln for ln in result.output.splitlines() if ln.strip()]
-    assert len(lines) == 1 and lines[0].startswith("drumflow: error:") and "time step" in lines[0]
+    assert len(lines) == 1 and lines[0].startswith("drumflow: error:") and "runaway kinetic energy" in lines[0]

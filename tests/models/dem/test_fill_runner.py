@@ -11,7 +11,6 @@ import pytest
 
 from drumflow.case import build_case
 from drumflow.models.dem.fill import FillError, particle_diameters, place_in_lower_drum
-from drumflow.models.dem.model import DemRunError
 from drumflow.run.driver import run_model
 from drumflow.run.snapshots import load_particle_snapshots as load_snapshots
 from drumflow.case.dem import DemSettings, SizeDistribution
@@ -110,20 +109,6 @@ def test_resume_gives_the_same_trajectory(tmp_path):
     assert a.time == b.time
     np.testing.assert_array_equal(a.position, b.position)
     np.testing.assert_array_equal(a.velocity, b.velocity)
-
-
-def test_guard_stops_a_too_large_time_step(tmp_path):
-    case = small_case(tmp_path)
-    ok = quick(duration_s=0.1)
-    run_dem(case, RunLog(), ok)
-    ckpt = tmp_path / "checkpoints" / "checkpoint.npz"
-    before = ckpt.read_bytes()
-    log = RunLog()
-    bad = quick(duration_s=0.2, resume=True, time_step_s=2e-3)  # ~11 Rayleigh times
-    with pytest.raises(DemRunError, match="time step"):
-        run_dem(case, log, bad)
-    assert ckpt.read_bytes() == before  # the last good checkpoint is kept
-    assert "WARNING" in log.text()
 
 
 def test_tags_front_to_back_and_by_size():

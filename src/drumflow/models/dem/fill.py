@@ -10,7 +10,13 @@ lower drum, settling, tagging.
   particles overlap and none touches a wall (or a lifter). If the drum has fewer sites than particles, it fails at
   once with a message (bounded work, never a hang).
 * Settling: the drum at rest under gravity until the kinetic energy is below ratio * N m g d, or a
-  time limit (then a warning is logged and the run goes on).
+  time limit (then a warning is logged and the run goes on). The placement's lattice is looser than
+  the settled bed (solid fraction 0.45 against about 0.6), so the top of the bed falls by about a
+  quarter of its depth; to keep that fall gentle, every particle's speed is capped at sqrt(2 g d)
+  (a fall through one diameter) after each chunk of 200 steps while settling, so no impact is much
+  faster than that plus what gravity adds within a chunk (g 200 dt). The largest speed seen
+  (sampled at the chunk ends, before the cap: the largest impact speed) and the settling time are
+  reported.
 * Tags (003 Fig. 3): side_by_side: 1 for x > 0 (the rising side), else 0; front_to_back: 1 for
   z > L/2; by_size: 1 for the large species (binary) or diameter above the median (normal).
 """
@@ -122,17 +128,26 @@ def tag_particles(position: np.ndarray, diameters: np.ndarray, how: str, length:
     return np.zeros(position.shape[0], np.int32)
 
 
-def settle(engine, ratio: float, max_time_s: float, d: float, g: float, chunk: int = 200) -> tuple[bool, float]:
-    """Run until the kinetic energy is below ratio * N m_mean g d (True) or max_time_s passed (False).
-    Returns (settled, time taken)."""
+def settle(engine, ratio: float, max_time_s: float, d: float, g: float, chunk: int = 200) -> tuple[bool, float, float]:
+    """Run until the kinetic energy is below ratio * N m_mean g d (True) or max_time_s passed (False),
+    with the particles' speeds capped at sqrt(2 g d) after every ``chunk`` steps (module doc).
+    Returns (settled, time taken, the largest particle speed seen [m/s], sampled every ``chunk``
+    steps before the cap: the filling's largest impact speed)."""
     st = engine.state
     bound = ratio * float(st.mass.sum()) * g * d
+    cap = math.sqrt(2.0 * g * d)
     t0 = engine.time
+    fastest = 0.0
     while engine.time - t0 < max_time_s:
         engine.advance(chunk)
+        st = engine.state
         if not np.all(np.isfinite(st.velocity)):
             raise FillError("settling diverged (NaN velocities): the time step is too large for the stiffness")
+        speed = np.sqrt(np.sum(st.velocity**2, axis=1))
+        fastest = max(fastest, float(speed.max()))
+        fast = speed > cap
+        if fast.any():
+            st.velocity[fast] *= (cap / speed[fast])[:, None]
         if engine.kinetic_energy() < bound and engine.time - t0 > 0.05:
-            return True, engine.time - t0
-        st = engine.state
-    return False, engine.time - t0
+            return True, engine.time - t0, fastest
+    return False, engine.time - t0, fastest

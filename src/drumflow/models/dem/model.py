@@ -19,20 +19,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drumflow.case.schema import CaseError
 from drumflow.core.result import RunStopped
 from drumflow.models.dem.contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from drumflow.models.dem.contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
 from drumflow.models.dem.engine import Engine, EngineConfig, EngineDiverged
 from drumflow.models.dem.fill import FillError, fill_volume, particle_diameters, place_in_lower_drum, settle, tag_particles
 from drumflow.case.dem import DemSettings
+from drumflow.models.dem.monitors import surface_angle_deg
+from drumflow.models.dem.stability import (SAFE_TIME_STEP_FRACTION, instability, linear_time_step_limit,
+                                           record_overlaps, runaway_energy_per_kg)
 from drumflow.models.dem.state import ParticleState
 from drumflow.models.dem.walls import END_WALL_MODES
 from drumflow.models.dem.walls.motion import rock_frequency_hz
-
-#: a user time step above this fraction of the Rayleigh / contact time is warned about
-SAFE_TIME_STEP_FRACTION = 0.3
-#: the guard's overlap limit, as a fraction of the smaller radius
-MAX_OVERLAP_RATIO = 0.05
 
 
 class DemRunError(RunStopped):
@@ -52,6 +51,7 @@ class Setup:
     reference_time_s: float  # Rayleigh time (hertz) or contact time (linear)
     reference_name: str
     linear_stiffness_n_m: float
+    time_step_limit_s: float  # the stable limit of the contact law (:mod:`.stability`)
 
 
 def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> Setup:
@@ -73,16 +73,28 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
     if s.normal_law == "hertz":
         t_ref = rayleigh_time(0.5 * d_min, rho, mat.youngs_modulus_pa / (2 * (1 + mat.poisson_ratio)), mat.poisson_ratio)
         name = "Rayleigh time"
+        dt_max, limit_text = t_ref, "one Rayleigh time of the smallest sphere"
     else:
         m_min = rho * math.pi / 6.0 * d_min**3
-        t_ref = linear_contact_time(k1, 0.5 * m_min, linear_damping_ratio(mat.restitution_coefficient))
+        zeta = linear_damping_ratio(mat.restitution_coefficient)
+        t_ref = linear_contact_time(k1, 0.5 * m_min, zeta)
         name = "linear contact time"
+        dt_max = linear_time_step_limit(
+            k1, 0.5 * m_min, zeta, s.latching_spring, mat.restitution_coefficient,
+            s.tangential_normal_stiffness_ratio if s.tangential_law == "linear_history" else None)
+        limit_text = "velocity Verlet's limit on the stiffest linear contact mode"
     dt = s.time_step_fraction * t_ref
+    field = f"model.dem.time_step_fraction = {s.time_step_fraction:g} (a step of {dt:.3g} s)"
     if s.time_step_s is not None:
         dt = s.time_step_s
-        if dt > SAFE_TIME_STEP_FRACTION * t_ref and log is not None:
-            log.info(f"WARNING: model.dem.time_step_s = {dt:g} s is {dt / t_ref:.2f} of the {name} "
-                     f"({t_ref:.3g} s), above the safe {SAFE_TIME_STEP_FRACTION}")
+        field = f"model.dem.time_step_s = {dt:g} s"
+    if dt > dt_max:
+        raise CaseError(f"{field}: above the stable limit {dt_max:.3g} s of these {s.normal_law} contacts "
+                        f"({limit_text}); allowed: at most {dt_max:.3g} s, {SAFE_TIME_STEP_FRACTION * t_ref:.3g} s "
+                        f"({SAFE_TIME_STEP_FRACTION} of the {name}) or less recommended")
+    if s.time_step_s is not None and dt > SAFE_TIME_STEP_FRACTION * t_ref and log is not None:
+        log.info(f"WARNING: model.dem.time_step_s = {dt:g} s is {dt / t_ref:.2f} of the {name} "
+                 f"({t_ref:.3g} s), above the safe {SAFE_TIME_STEP_FRACTION}")
     omega = case.operation.omega_rad_s if omega is None else omega
     s.lifters.check_drum(case.drum.radius_m)
     skin = s.neighbour_skin_m if s.neighbour_skin_m is not None else 0.5 * d
@@ -94,7 +106,7 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
         rocking_frequency_hz=rock_frequency_hz(omega, s.rocking_cycles_per_revolution),
         sort_particles=s.sort_particles, threads=s.threads, lifter_count=s.lifters.count,
         lifter_height_m=s.lifters.height_m, lifter_thickness_m=s.lifters.thickness_m)
-    return Setup(cfg, dt, t_ref, name, k1)
+    return Setup(cfg, dt, t_ref, name, k1, dt_max)
 
 
 def initial_state(case, s: DemSettings) -> ParticleState:
@@ -128,8 +140,8 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     rest.rocking_amplitude_rad = 0.0
     eng = Engine(rest, state)
     try:
-        settled, t_settle = settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s,
-                                   case.material.particle_diameter_m, case.operation.gravity_m_s2)
+        settled, t_settle, fastest = settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s,
+                                            case.material.particle_diameter_m, case.operation.gravity_m_s2)
     except EngineDiverged as exc:
         reason = f"{exc} while settling the charge: " + _hint(setup)
         log.info(f"dem: STOPPED: {reason}")
@@ -139,6 +151,8 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
                  f"{eng.kinetic_energy():.3g} J); continuing")
     else:
         log.info(f"dem: settled in {t_settle:.3g} s of simulated time")
+    fall = math.sqrt(2.0 * case.operation.gravity_m_s2 * 3.0 * case.material.particle_diameter_m)
+    log.info(f"dem: filling: largest impact speed {fastest:.3g} m/s (a fall through three diameters: {fall:.3g} m/s)")
     st = eng.state
     st.tag[:] = tag_particles(st.position, 2 * st.radius, s.tagging, case.drum.length_m)
     st.velocity[:] = 0.0
@@ -150,7 +164,7 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     eng.step = 0
     eng.torque_log = []
     eng._forces(dt_hist=0.0)
-    return eng, setup, {"settled": settled, "settle_time_s": t_settle}
+    return eng, setup, {"settled": settled, "settle_time_s": t_settle, "fill_largest_impact_speed_m_s": fastest}
 
 
 # ---------------------------------------------------------------------- guard
@@ -159,20 +173,12 @@ def _hint(setup: Setup) -> str:
             f"{setup.reference_name}) is too large for the contact stiffness, or the stiffness (E / K1) too low")
 
 
-def guard(eng: Engine, setup: Setup, case, ke_bound: float) -> str | None:
-    """None if the state is sound, else the reason to stop with its likely cause."""
+def guard(eng: Engine, setup: Setup, energy_bound_j: float) -> str | None:
+    """None if the state shows no sign of instability, else the reason to stop with its likely cause
+    (:func:`.stability.instability`); reads the chunk's overlaps without resetting them."""
     st = eng.state
-    hint = _hint(setup)
-    if not (np.all(np.isfinite(st.position)) and np.all(np.isfinite(st.velocity))):
-        return f"NaN in the particle state at t = {eng.time:.6g} s: {hint}"
-    ratio = eng.max_overlap_ratio()
-    if ratio > MAX_OVERLAP_RATIO:
-        return (f"overlap reached {100 * ratio:.1f} % of a radius (limit {100 * MAX_OVERLAP_RATIO:.0f} %) at "
-                f"t = {eng.time:.6g} s: {hint}")
-    ke = eng.kinetic_energy()
-    if ke > ke_bound:
-        return (f"runaway kinetic energy {ke:.3g} J (bound {ke_bound:.3g} J) at t = {eng.time:.6g} s: {hint}")
-    return None
+    return instability(eng.time, st.position, st.velocity, eng.max_overlap_ratio(reset=False), eng.kinetic_energy(),
+                       energy_bound_j, _hint(setup))
 
 
 # ---------------------------------------------------------------------- the stepping model
@@ -200,15 +206,19 @@ class DemModel:
         self.engine: Engine | None = None
         self.records: dict = {}
         self._reason: str | None = None
-        self._ke_bound_per_kg = 50.0 * (2.0 * case.operation.gravity_m_s2 * 2.0 * case.drum.radius_m
-                                        + (case.operation.omega_rad_s * case.drum.radius_m) ** 2)
+        self.log = log
+        self._energy_bound_per_kg = runaway_energy_per_kg(case.operation.gravity_m_s2, case.drum.radius_m,
+                                                          case.operation.omega_rad_s)
 
     def start_fresh(self, log) -> dict:
         try:
             self.engine, self.setup, info = filled_engine(self.case, self.settings, log)
         except FillError as exc:
             raise DemRunError(str(exc)) from None
-        self.records = dict(info, vtk_entries=[])
+        self.log = log
+        self.records = dict(info, vtk_entries=[], overlap_largest_ratio=0.0, overlap_mean_ratio=0.0,
+                            overlap_chunks=0, overlap_warning=False, times=[], angles=[], energies=[],
+                            steady_from_s=None, steady_detected_s=None)
         self._plan(log)
         return self.records
 
@@ -225,7 +235,7 @@ class DemModel:
         self.snap_every = max(1, int(round(s.snapshot_interval_s / dt)))
         self.ckpt_every = max(1, int(round(s.checkpoint_interval_s / dt)))
         self.stop_time_s = s.duration_s
-        self.ke_bound = self._ke_bound_per_kg * float(eng.state.mass.sum())
+        self.energy_bound_j = self._energy_bound_per_kg * float(eng.state.mass.sum())
         if log is not None:
             log.info(f"dem: {self.total_steps} steps of {dt:.3g} s to t = {self.total_steps * dt:.4g} s; snapshots "
                      f"every {self.snap_every} steps, checkpoints every {self.ckpt_every} steps")
@@ -250,17 +260,44 @@ class DemModel:
         self._reason = None
         eng = self.engine
         try:
-            eng.advance(min(until_step, self.total_steps) - eng.step)
+            eng.advance(min(until_step, self.stop_step()) - eng.step)
         except EngineDiverged as exc:
             self._reason = f"{exc}: " + _hint(self.setup)
 
     def check(self) -> str | None:
+        """The guard after a chunk; the chunk's overlaps go into the run's statistics."""
         if self._reason is not None:
             return self._reason
-        return guard(self.engine, self.setup, self.case, self.ke_bound)
+        reason = guard(self.engine, self.setup, self.energy_bound_j)
+        if reason is None:
+            record_overlaps(self.records, self.engine.time, self.engine.overlap_ratio, self.log)
+            self.engine.max_overlap_ratio(reset=True)
+        return reason
+
+    def stop_step(self) -> int:
+        """The last step: the one reaching duration_s or, with stop_at_steady, the first snapshot
+        step steady_settle_s after steady state was detected."""
+        s, det = self.settings, self.records.get("steady_detected_s")
+        if not (s.stop_at_steady and det is not None):
+            return self.total_steps
+        dt, k = self.setup.time_step_s, self.snap_every
+        after = int(round(det / dt)) + int(round(s.steady_settle_s / dt))
+        return min(self.total_steps, -(-after // k) * k)
 
     def done(self) -> bool:
-        return self.engine.step >= self.total_steps
+        return self.engine.step >= self.stop_step()
+
+    def averaged_from_s(self) -> float:
+        """Start of the part the result averages: the steady start, else half the run."""
+        start = self.records.get("steady_from_s")
+        return float(start) if start is not None else 0.5 * self.engine.time
+
+    def monitors(self) -> dict[str, float]:
+        """What the steady-state test watches (:mod:`.monitors`): the mid-chord surface angle [deg]
+        and the kinetic energy of the charge [J] (``records`` series ``angles`` and ``energies``)."""
+        st = self.engine.state
+        return {"angles": surface_angle_deg(st.position, st.radius, self.case.drum.radius_m, self.case.drum.length_m),
+                "energies": self.engine.kinetic_energy()}
 
     def checkpoint_arrays(self) -> dict[str, np.ndarray]:
         return self.engine.checkpoint_arrays()
