@@ -41,6 +41,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from drumflow.case.closure_registry import closure_names
+from drumflow.case.steady import steady_state_settings
 
 #: coarsest mesh l/R that holds a flowing layer (see the module docstring)
 COARSEST_CELL_SIZE_OVER_RADIUS = 1.0 / 8.0
@@ -143,7 +144,7 @@ class ContinuumNumerics(BaseModel):
 NUMERICS_KEYS = tuple(ContinuumNumerics.model_fields)
 
 
-class ContinuumSettings(BaseModel):
+class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, ke_tol=0.05, settle_s=1.0)):
     """Settings of the ``continuum`` model: the closures and their physical parameters, the mesh, the
     simulated time and output, the run control; the numerical settings are its table
     ``[model.continuum.numerics]``."""
@@ -265,19 +266,6 @@ class ContinuumSettings(BaseModel):
     resume: bool = Field(False, description="continue from the last checkpoint in the result folder")
     threads: int | None = Field(
         None, ge=1, le=1024, description="Numba threads; absent = all (the solver's kernels are serial so far)"
-    )
-    steady_window_s: float = Field(
-        1.0, gt=0, le=1e4, description="steady state: window over which angle and kinetic energy must settle [s]"
-    )
-    steady_angle_tol_deg: float = Field(
-        0.5, gt=0, le=45, description="steady state: largest change of the surface angle over the window [deg]"
-    )
-    steady_ke_tol: float = Field(
-        0.05, gt=0, lt=1, description="steady state: largest relative change of the solids' kinetic energy over the window"
-    )
-    stop_at_steady: bool = Field(False, description="stop once steady, after steady_settle_s more")
-    steady_settle_s: float = Field(
-        1.0, ge=0, le=1e4, description="with stop_at_steady: simulated time run on after steady state is detected [s]"
     )
     guard_speed_factor: float = Field(
         10.0, gt=1, le=1e4,

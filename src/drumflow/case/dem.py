@@ -14,6 +14,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from drumflow.case.contact_registry import DAMPING_SETTINGS, ROLLING, TANGENTIAL, normal_law_names
+from drumflow.case.steady import steady_state_settings
 
 #: the contact-law names a case may give, read from the registry of the contact laws (plain data,
 #: no Numba): one file and one registry row make a new law valid here
@@ -85,7 +86,8 @@ class Lifters(BaseModel):
                              f"{gap:g} m)")
 
 
-class DemSettings(BaseModel):
+class DemSettings(steady_state_settings(window_s=1.0, angle_tol_deg=1.5, ke_tol=0.3, settle_s=1.0,
+                                          smoothing_s=0.25)):
     """Settings of the ``dem`` model (``[model.dem]``)."""
 
     model_config = ConfigDict(extra="forbid")
@@ -119,7 +121,7 @@ class DemSettings(BaseModel):
         "contact time (linear)")
     time_step_s: float | None = Field(
         None, gt=0.0, le=1e-2, description="time step override [s]; a warning is logged above 0.3 of the "
-        "Rayleigh / contact time")
+        "Rayleigh / contact time, refused above the stable limit of the contact law")
     duration_s: float = Field(2.0, gt=0.0, le=1e5, description="simulated time after settling [s]")
 
     # ---- neighbours

@@ -56,6 +56,28 @@ def mid_chord_line(x, y, fraction: float = MONITOR_CHORD_FRACTION) -> tuple[floa
     return float(slope), float(intercept)
 
 
+def column_crossings(xc: np.ndarray, yc: np.ndarray, h: float, phi: np.ndarray, threshold: float,
+                     active: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Surface points of a solid-fraction field ``phi[j, i]`` on cell centres (xc[i], yc[j]) of
+    spacing ``h``: in every column, the crossing of ``threshold`` between its highest active cell
+    above the threshold and the active cell over it (linear interpolation); a column whose top
+    cell above the threshold has no active cell over it gives no point. The models' monitors use
+    these points with :func:`mid_chord_line`."""
+    xs, ys = [], []
+    ny = phi.shape[0]
+    for i in range(phi.shape[1]):
+        col = phi[:, i]
+        js = np.nonzero(active[:, i] & (col > threshold))[0]
+        if js.size == 0:
+            continue
+        top = int(js.max())
+        if top + 1 < ny and active[top + 1, i]:
+            f = (col[top] - threshold) / max(col[top] - col[top + 1], 1e-12)
+            xs.append(xc[i])
+            ys.append(yc[top] + f * h)
+    return np.array(xs), np.array(ys)
+
+
 @dataclass(frozen=True)
 class ChordFit:
     """A straight surface line y = intercept + slope x and its chord in a drum of radius R."""
@@ -180,4 +202,4 @@ def s_shape_index_deg(x: np.ndarray, ys: np.ndarray, chord: ChordFit) -> float:
 
 
 __all__ = ["ChordFit", "LOCAL_RANGE_FRACTION", "MID_CHORD_FRACTION", "MONITOR_CHORD_FRACTION", "chord_of_line",
-           "fit_chord", "max_local_angle", "mid_chord_line", "s_shape_index_deg"]
+           "column_crossings", "fit_chord", "max_local_angle", "mid_chord_line", "s_shape_index_deg"]

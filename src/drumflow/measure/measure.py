@@ -23,6 +23,7 @@ from drumflow import __version__
 from drumflow.case import Case, load_case
 from drumflow.core.constants import STANDARD_GRAVITY_M_S2
 from drumflow.core.frames import DrumGeometry, ParticleFrames, infer_geometry, prepare_frames, solid_body_omega
+from drumflow.core.statistics import dominant_period
 from drumflow.measure import mixing, regime, zones
 from drumflow.measure.coarse_grain import bulk_solid_fraction, coarse_grain
 from drumflow.measure.continuum import analyse_fields_measurement
@@ -105,6 +106,8 @@ def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: fl
     reg = regime.detect_regime(meas)
     m["regime"] = reg.regime
     m["regime_evidence"] = reg.evidence
+    if reg.regime == "slumping":
+        _slumping(meas, m, seconds)
     if tags:
         mix = mixing.analyse_mixing(frames)
         if mix is not None:
@@ -115,6 +118,23 @@ def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: fl
             meas.extra["mixing"] = mix
     m["axial"] = mixing.linear_density_summary(frames)
     return meas
+
+
+def _slumping(meas: Measurement, m: dict, seconds: bool) -> None:
+    """A slumping bed is not given the mean angle no frame shows: its angle of repose is the lower
+    angle, after the avalanches (10th percentile of the per-frame angles), beside the upper angle at
+    which they start (90th percentile) and their period (:func:`~drumflow.core.statistics.dominant_period`
+    of the per-frame surface speed), in the frames' time unit."""
+    angles = meas.surface.frame_angles_deg
+    angles = angles[np.isfinite(angles)]
+    lower, upper = (float(a) for a in np.percentile(angles, [10, 90]))
+    m["angle_of_repose_deg"] = lower
+    m["slumping_lower_angle_deg"] = lower
+    m["slumping_upper_angle_deg"] = upper
+    times = meas.frames.times
+    period = dominant_period(regime.frame_surface_velocity(meas), float(np.median(np.diff(times))))
+    if period is not None:
+        m["slumping_period_s" if seconds else "slumping_period"] = period
 
 
 #: 000's internal friction angle "about 33 deg", used for the pattern when no case gives one

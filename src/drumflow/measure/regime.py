@@ -64,10 +64,12 @@ def _detached_fraction(meas) -> float:
     return float(np.mean(fr))
 
 
-def _frame_surface_velocity_cv(meas) -> float:
+def frame_surface_velocity(meas) -> np.ndarray:
+    """The largest downhill speed of the flowing layer in each frame [m/s] (cells above a quarter
+    of the bulk solid fraction)."""
     f = meas.fields
     if meas.surface is None or f.frame_velocity.shape[0] < 2:
-        return 0.0
+        return np.zeros(0)
     t = meas.surface.chord.downhill
     phi_f = f.frame_solid_fraction
     vmax = []
@@ -75,8 +77,11 @@ def _frame_surface_velocity_cv(meas) -> float:
         ut = np.nan_to_num(f.frame_velocity[k, 0] * t[0] + f.frame_velocity[k, 1] * t[1])
         ut[phi_f[k] < 0.25 * meas.phi_bulk] = 0.0
         vmax.append(float(ut.max()))
-    v = np.array(vmax)
-    return float(np.std(v) / np.mean(v)) if np.mean(v) > 0 else 0.0
+    return np.array(vmax)
+
+
+def _cv(v: np.ndarray) -> float:
+    return float(np.std(v) / np.mean(v)) if v.size and np.mean(v) > 0 else 0.0
 
 
 def detect_regime(meas) -> RegimeResult:
@@ -97,7 +102,7 @@ def detect_regime(meas) -> RegimeResult:
     if detached > 0.02:
         return RegimeResult("cataracting", ev)
     if meas.surface is not None and meas.fields.frame_solid_fraction.shape[0] >= 6:
-        cv = _frame_surface_velocity_cv(meas)
+        cv = _cv(frame_surface_velocity(meas))
         ev["surface_velocity_cv"] = cv
         ev["angle_frame_std_deg"] = meas.surface.angle_std_deg
         if meas.surface.angle_std_deg > 1.0 and cv > 0.5:

@@ -34,6 +34,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drumflow.core.statistics import autocorrelation_n_eff
 from drumflow.core.surface import ChordFit, fit_chord, max_local_angle, s_shape_index_deg
 
 #: an S-index above this marks an S-shaped (cascading) surface [deg]
@@ -57,24 +58,6 @@ def surface_heights(phi: np.ndarray, centers: np.ndarray, level: float) -> np.nd
     h = centers[1] - centers[0]
     y = centers[j_top] + np.clip(frac, 0.0, 1.0) * h
     return np.where(has, y, np.nan)
-
-
-def autocorrelation_n_eff(values: np.ndarray) -> float:
-    """Effective number of independent samples T / (1 + 2 sum_k rho_k), summing the positive
-    autocorrelations rho_k until the first non-positive one."""
-    v = np.asarray(values, float)
-    v = v[np.isfinite(v)]
-    T = len(v)
-    if T < 3 or np.var(v) == 0:
-        return float(T)
-    d = v - v.mean()
-    tau = 1.0
-    for k in range(1, T // 2):
-        rho = float(np.dot(d[:-k], d[k:]) / np.dot(d, d))
-        if rho <= 0:
-            break
-        tau += 2.0 * rho
-    return max(1.0, T / tau)
 
 
 @dataclass(frozen=True)

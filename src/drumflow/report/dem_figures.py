@@ -5,7 +5,7 @@
   measured mid-chord free-surface line with its dynamic angle when the measurement gives one.
 * ``dem_time_series``: the torque the charge exerts on the drum [N m] (the chunk means the engine
   records; the power draw is -torque * omega) and the kinetic energy of the charge [J] at the
-  snapshots.
+  snapshots, the averaged part (steady, or the second half) shaded.
 
 Both are cheap: one scatter of at most ``MAX_POINTS`` particles (a random subset beyond that), drawn
 back to front (increasing z), and two line plots.
@@ -76,20 +76,23 @@ def draw_end_view(path: Path, dpi: int, frame, radius_m: float, omega_rad_s: flo
 
 
 def draw_time_series(path: Path, dpi: int, torque_t: np.ndarray, torque: np.ndarray, ke_t: np.ndarray,
-                     ke: np.ndarray, omega_rad_s: float) -> None:
-    """Torque on the drum and kinetic energy against time (module docstring)."""
+                     ke: np.ndarray, omega_rad_s: float, averaged_from_s: float, steady: bool) -> None:
+    """Torque on the drum and kinetic energy against time, the averaged part shaded (module docstring)."""
     fig = new_figure(7.0, 5.0)
     ax1 = fig.add_subplot(2, 1, 1)
     ax1.plot(torque_t, torque, lw=1.0)
     ax1.axhline(0.0, color="0.6", lw=0.6)
     ax1.set_ylabel("torque on drum [N m]")
+    part = "steady part" if steady else "second half (never steady)"
     if torque.size:
-        half = torque_t >= 0.5 * torque_t.max()
-        mean = float(np.mean(torque[half])) if half.any() else float(np.mean(torque))
-        ax1.set_title(f"mean over the second half {mean:.3g} N m (power draw {-mean * omega_rad_s:.3g} W)",
-                      fontsize=10)
+        sel = torque_t >= averaged_from_s
+        mean = float(np.mean(torque[sel])) if sel.any() else float(np.mean(torque))
+        ax1.set_title(f"mean over the {part} {mean:.3g} N m (power draw {-mean * omega_rad_s:.3g} W)", fontsize=10)
     ax2 = fig.add_subplot(2, 1, 2, sharex=ax1)
     ax2.plot(ke_t, ke, "o-", ms=3, lw=1.0, color="C1")
     ax2.set_ylabel("kinetic energy [J]")
+    end = max(float(torque_t.max()) if torque_t.size else 0.0, float(ke_t.max()) if ke_t.size else 0.0)
+    for ax in (ax1, ax2):
+        ax.axvspan(averaged_from_s, end, color="0.9", zorder=0)
     ax2.set_xlabel("time [s]")
     save_figure(fig, path, dpi=dpi)

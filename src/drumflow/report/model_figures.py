@@ -26,7 +26,8 @@ def _end_view(path: Path, dpi: int, data: dict, measurement) -> str:
 
 
 def _time_series(path: Path, dpi: int, data: dict, measurement) -> None:
-    dem_figures.draw_time_series(path, dpi, data["time"], data["torque"], data["ke_time"], data["ke"], data["omega"])
+    dem_figures.draw_time_series(path, dpi, data["time"], data["torque"], data["ke_time"], data["ke"], data["omega"],
+                                 data["averaged_from_s"], data["steady"])
 
 
 def _field(path: Path, dpi: int, data: dict, measurement) -> None:

@@ -16,7 +16,8 @@ from drumflow.core.registry import load_model
 from drumflow.core.result import ModelResult
 from drumflow.run.checkpoint import CHECKPOINT_NAME, checkpoint_to_resume, read_checkpoint
 from drumflow.run.simulation import Callback, IterationInterval, Simulation, TimeInterval
-from drumflow.run.snapshots import (FIELD_SNAPSHOTS, PARTICLE_SNAPSHOTS, load_field_snapshots,
+from drumflow.run.snapshots import (FIELD_SNAPSHOTS, PARTICLE_SNAPSHOTS, RESULT_FRAMES_BYTES, RESULT_FRAMES_MAX,
+                                    load_field_snapshots,
                                     load_particle_snapshots, write_field_snapshot,
                                     write_particle_snapshot)
 from drumflow.run.steady import SteadyState
@@ -56,15 +57,17 @@ def run_model(case, log, settings=None, kind: str | None = None) -> ModelResult:
 
 def read_snapshots(model, out: Path):
     """The run's snapshots, read back for its result: (times, name -> (T, ny, nx)) of the field
-    snapshots, or the particle snapshots' frames."""
+    snapshots, or the particle snapshots' frames of the averaged part, thinned to a bounded memory
+    (:func:`~drumflow.run.snapshots.load_particle_snapshots`; every snapshot stays on disk)."""
     if model.snapshot_kind == "fields":
         return load_field_snapshots(out / FIELD_SNAPSHOTS, int(model.records["n_out"]))
-    return load_particle_snapshots(out / PARTICLE_SNAPSHOTS)
+    return load_particle_snapshots(out / PARTICLE_SNAPSHOTS, since_s=model.averaged_from_s(),
+                                   max_frames=RESULT_FRAMES_MAX, max_bytes=RESULT_FRAMES_BYTES)
 
 
 def callbacks(model, out: Path, log) -> list[Callback]:
-    """The snapshot writer (with the steady-state test for field outputs) and the checkpointer, on
-    the model's schedules."""
+    """The snapshot writer (with the steady-state test) and the checkpointer, on the model's
+    schedules."""
     plan = model.schedules()
     if plan["snapshots"][0] == "time":
         _, interval, count_key = plan["snapshots"]
@@ -88,11 +91,13 @@ def callbacks(model, out: Path, log) -> list[Callback]:
     pdir = out / PARTICLE_SNAPSHOTS
     pdir.mkdir(parents=True, exist_ok=True)
     last = plan["last_step"]
+    steady = SteadyState.of(model.settings, log, model.label)
 
     def write_particles(sim) -> None:
         entries = [(float(t), n) for t, n in sim.records.get("vtk_entries", [])]
         write_particle_snapshot(pdir, model.snapshot_index(), model.snapshot(), entries)
         sim.records["vtk_entries"] = entries
+        steady.record(sim.records, model.time, model.monitors())
 
     return [Callback("snapshots", IterationInterval(plan["snapshots"][1], last), write_particles),
             Callback("checkpoint", IterationInterval(plan["checkpoints"][1], last), lambda sim: sim.save_checkpoint(),

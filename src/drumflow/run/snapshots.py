@@ -64,10 +64,34 @@ def particle_snapshot_paths(directory: Path) -> list[Path]:
     return sorted(Path(directory).glob("snapshot_*.npz"))
 
 
-def load_particle_snapshots(directory: Path) -> ParticleFrames:
-    """The particle snapshots of ``directory`` as :class:`ParticleFrames`."""
+#: the most memory the frames read back for a run's result may take [bytes]
+RESULT_FRAMES_BYTES = 256e6
+#: the most frames read back for a run's result
+RESULT_FRAMES_MAX = 60
+
+
+def load_particle_snapshots(directory: Path, since_s: float | None = None, max_frames: int | None = None,
+                            max_bytes: float | None = None) -> ParticleFrames:
+    """The particle snapshots of ``directory`` as :class:`ParticleFrames`: all of them, or those
+    from ``since_s`` on, thinned to an even stride so that at most ``max_frames`` frames and
+    ``max_bytes`` of arrays are held (at least the last two; the last one always)."""
+    paths = particle_snapshot_paths(directory)
+    if since_s is not None:
+        times = []
+        for p in paths:
+            with np.load(p) as z:
+                times.append(float(z["time"]))
+        paths = [p for p, t in zip(paths, times) if t >= since_s - 1e-9] or paths[-1:]
+    limit = len(paths) if max_frames is None else max_frames
+    if max_bytes is not None and paths:
+        with np.load(paths[-1]) as z:
+            per_frame = sum(z[k].nbytes for k in z.files)
+        limit = min(limit, max(2, int(max_bytes // max(per_frame, 1))))
+    if len(paths) > limit:
+        stride = -(-len(paths) // limit)
+        paths = paths[::-1][::stride][::-1]
     frames = []
-    for p in particle_snapshot_paths(directory):
+    for p in paths:
         with np.load(p) as z:
             frames.append(_frame({k: z[k] for k in z.files}))
     return ParticleFrames(tuple(frames), source_kind="drumflow")

@@ -45,6 +45,7 @@ from dataclasses import fields as dc_fields
 import numpy as np
 
 from drumflow.case.continuum import ContinuumSettings
+from drumflow.core.surface import column_crossings, mid_chord_line
 from drumflow.models.continuum.setup import ContinuumRunError, Setup, build_solver
 
 #: solid fraction below which a cell counts as empty for the guard's speed check
@@ -119,30 +120,14 @@ def initial_bed(solver, case, motion: str = "rest") -> tuple[float, float]:
 # ---------------------------------------------------------------------- measurements per output
 def surface_line(grid, phi: np.ndarray, threshold: float) -> tuple[float, float]:
     """(angle [deg], intercept b [m]) of the straight line ``y = tan(angle) x + b`` fitted to the
-    ``phi = threshold`` crossing of every column whose crossing has an active cell above it, over
-    the inner 60 % of the chord; (nan, nan) when fewer than 3 columns qualify."""
-    xs, ys = [], []
-    act = grid.active
-    for i in range(grid.nx):
-        col = phi[:, i]
-        js = np.nonzero(act[:, i] & (col > threshold))[0]
-        if js.size == 0:
-            continue
-        top = int(js.max())
-        if top + 1 < grid.ny and act[top + 1, i]:
-            f = (col[top] - threshold) / max(col[top] - col[top + 1], 1e-12)
-            xs.append(grid.xc[i])
-            ys.append(grid.yc[top] + f * grid.h)
-    if len(xs) < 3:
+    ``phi = threshold`` crossing of every column whose crossing has an active cell above it
+    (:func:`~drumflow.core.surface.column_crossings`), over the inner 60 % of the chord
+    (:func:`~drumflow.core.surface.mid_chord_line`); (nan, nan) when fewer than 3 columns qualify."""
+    xs, ys = column_crossings(grid.xc, grid.yc, grid.h, phi, threshold, grid.active)
+    slope, intercept = mid_chord_line(xs, ys)
+    if not math.isfinite(slope):
         return math.nan, math.nan
-    xs, ys = np.array(xs), np.array(ys)
-    centre = 0.5 * (xs.max() + xs.min())
-    half = 0.5 * (xs.max() - xs.min())
-    mid = np.abs(xs - centre) <= 0.6 * half
-    if mid.sum() < 3:
-        return math.nan, math.nan
-    a, b = np.polyfit(xs[mid], ys[mid], 1)
-    return math.degrees(math.atan(a)), float(b)
+    return math.degrees(math.atan(slope)), intercept
 
 
 def kinetic_energy(solver) -> float:

@@ -1,6 +1,15 @@
 """The result of a ``dem`` run: metrics, the time series (``fields.nc``: drum torque and kinetic
-energy), the frames the measurement layer reads (the second half of the run; the first is
-spin-up) and the figures asked for, from the engine and the run's snapshots (read by the run layer).
+energy at every snapshot, from the run's records), the frames the measurement layer reads and the
+figures asked for, from the engine and the snapshots of the averaged part (read back by the run
+layer, thinned to a bounded memory).
+
+The averaged part: from ``steady_from_s`` when the steady-state test (:mod:`drumflow.run.steady`,
+monitors of :mod:`.monitors`) found one (``steady_state_reached = true``), else the second half of
+the run (``steady_state_reached = false``). The frames handed to the measurement and the means of
+the drum torque, the power draw and the kinetic energy cover that part; each mean carries its
+standard error from the effective number of independent samples of its series
+(:mod:`drumflow.core.statistics`). The run's stability record (largest and mean overlap, the
+filling's largest impact speed and the settling time, :mod:`.stability`) is reported beside them.
 """
 
 from __future__ import annotations
@@ -11,26 +20,13 @@ from typing import Any
 import numpy as np
 
 from drumflow.core import numbers
+from drumflow.core.statistics import mean_and_stderr
 from drumflow.core.frames import ParticleFrames
 from drumflow.core.result import FigureRequest, ModelResult
 
 #: the measured metrics a DEM run reports
 MEASURED_KEYS = ("regime", "froude_modified", "angle_of_repose_deg", "flowing_depth_m", "surface_velocity_max_m_s",
                  "zone_mass_fractions", "mixing")
-
-
-def snapshot_kinetic_energy(frames: ParticleFrames, density: float) -> tuple[np.ndarray, np.ndarray]:
-    """(time [s], kinetic energy [J]) of the charge at each snapshot (translation + rotation of
-    spheres of the given density)."""
-    t, ke = [], []
-    for f in frames.frames:
-        a = f.radius
-        m = density * 4.0 / 3.0 * math.pi * a**3
-        e = 0.5 * np.sum(m * np.sum(f.velocity ** 2, axis=1))
-        e += 0.5 * np.sum(0.4 * m * a * a * np.sum(f.omega ** 2, axis=1))
-        t.append(float(f.time))
-        ke.append(float(e))
-    return np.array(t), np.array(ke)
 
 
 def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
@@ -43,10 +39,27 @@ def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
     metrics: dict[str, Any] = {"simulated_time_s": float(eng.time)}
     metrics["froude"] = float(numbers.froude_number(omega, case.drum.radius_m, case.operation.gravity_m_s2))
     metrics["psi_omega"] = float(numbers.psi_omega(omega, case.drum.radius_m, case.operation.gravity_m_s2))
-    keep = tuple(f for f in frames.frames if f.time >= 0.5 * eng.time)
+    steady_from = info.get("steady_from_s")
+    start = model.averaged_from_s()
+    metrics["steady_state_reached"] = steady_from is not None
+    metrics["averaged_from_s"] = start
+    if steady_from is not None:
+        metrics["steady_from_s"] = float(steady_from)
+    keep = tuple(f for f in frames.frames if f.time >= start - 1e-12)
     measurable = ParticleFrames(keep, source_kind="drumflow") if len(keep) >= 2 else None
     tl = np.array(eng.torque_log, float).reshape(-1, 2)
-    ke_t, ke = snapshot_kinetic_energy(frames, case.material.particle_density_kg_m3)
+    ke_t, ke = np.array(info["times"], float), np.array(info["energies"], float)  # at every snapshot
+    torque, torque_err, _ = mean_and_stderr(tl[tl[:, 0] >= start, 1])
+    energy, energy_err, _ = mean_and_stderr(ke[ke_t >= start - 1e-12])
+    metrics.update(drum_torque_n_m=torque, drum_torque_stderr_n_m=torque_err,
+                   power_draw_w=-torque * omega, power_draw_stderr_w=abs(torque_err * omega),
+                   kinetic_energy_j=energy, kinetic_energy_stderr_j=energy_err)
+    metrics.update(overlap_largest_ratio=float(info.get("overlap_largest_ratio", 0.0)),
+                   overlap_mean_ratio=float(info.get("overlap_mean_ratio", 0.0)),
+                   overlap_warning=bool(info.get("overlap_warning", False)),
+                   settle_time_s=float(info.get("settle_time_s", 0.0)))
+    if "fill_largest_impact_speed_m_s" in info:
+        metrics["fill_largest_impact_speed_m_s"] = float(info["fill_largest_impact_speed_m_s"])
     fields = xr.Dataset(
         {"drum_torque": ("time", tl[:, 1], {"units": "N m", "long_name":
                                              "torque about +z exerted by the charge on the drum (chunk mean)"}),
@@ -67,9 +80,11 @@ def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
             frame=frames.frames[-1], radius_m=case.drum.radius_m, omega_rad_s=omega, speed_rpm=rpm,
             lifters=lifters))
     figures["dem_time_series"] = FigureRequest("dem_time_series", dict(
-        time=tl[:, 0], torque=tl[:, 1], ke_time=ke_t, ke=ke, omega=omega))
+        time=tl[:, 0], torque=tl[:, 1], ke_time=ke_t, ke=ke, omega=omega, averaged_from_s=start,
+        steady=steady_from is not None))
     captions = {"dem_time_series": ("Torque the charge exerts on the drum (chunk means; negative = resisting, "
                                     "power draw = -torque omega) and the kinetic energy of the charge at the "
-                                    "snapshots.")}
+                                    "snapshots; the shaded part is the one averaged (from steady state, or the second half of a run "
+                                    "that never became steady).")}
     return ModelResult(metrics=metrics, fields=fields, figures=figures, captions=captions, measurable=measurable,
                        measured_keys=MEASURED_KEYS)
