@@ -37,9 +37,9 @@ class Plan:
     """The run plan: settle at rest, then turn for ``turn_s``; the frames every ``frame_s`` over
     the last ``window_s`` are measured (t = turn_s - window_s ... turn_s, time 0 = drum starts)."""
 
-    settle_s: float = 0.5
-    turn_s: float = 3.0
-    window_s: float = 1.5
+    settle_s: float = 0.3
+    turn_s: float = 2.0
+    window_s: float = 1.0
     frame_s: float = 0.05
 
     @property
