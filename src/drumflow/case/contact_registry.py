@@ -34,7 +34,7 @@ et al. 2011, Powder Technol. 206, 269, model B) with k_r in a new parameter slot
            return {P_K_ROLL: inputs.rolling_friction}
 
        @njit(cache=True, fastmath=False, error_model="numpy", inline="always")
-       def torque(wx, wy, wz, fn_el, r_eff, P):
+       def torque(wx, wy, wz, nx, ny, nz, fn_el, r_eff, P):
            k = P[P_K_ROLL]
            return -k * wx, -k * wy, -k * wz
 

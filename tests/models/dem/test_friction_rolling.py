@@ -95,3 +95,17 @@ def test_cdt_rolling_resistance_stops_sphere_where_theory_says():
     # and it stays stopped (CDT chatter stays tiny)
     assert abs(eng.state.position[0, 0] - s_stop) < 0.01 * s_theory
     assert dt > 0
+
+
+def test_cdt_resists_rolling_not_twisting():
+    """A sphere spinning about the normal of the plane it rests on (a pure twist, no sliding: the
+    contact point does not move) feels no CDT torque, as LIGGGHTS's cdt with torsionTorque off: its
+    spin is unchanged. Tilting the spin axis by 45 deg brings in a rolling part, which CDT brakes."""
+    twist = sphere_on_incline(0.0, locked=False, rolling=0.1, mu=0.5)
+    twist.state.angular_velocity[0] = (0.0, 0.0, 10.0)
+    twist.advance(2000)
+    assert twist.state.angular_velocity[0, 2] == pytest.approx(10.0, rel=1e-9)
+    tilted = sphere_on_incline(0.0, locked=False, rolling=0.1, mu=0.5)
+    tilted.state.angular_velocity[0] = (0.0, 10.0 / math.sqrt(2), 10.0 / math.sqrt(2))
+    tilted.advance(2000)
+    assert np.linalg.norm(tilted.state.angular_velocity[0]) < 9.5

@@ -61,7 +61,7 @@ def tangential_force(tlaw, nlaw, fx, fy, fz, cvx, cvy, cvz, vn, nx, ny, nz, delt
     raise NotImplementedError("a Numba dispatch stub: call it from compiled code")
 
 
-def rolling_torque(rlaw, wx, wy, wz, fn_el, r_eff, P):
+def rolling_torque(rlaw, wx, wy, wz, nx, ny, nz, fn_el, r_eff, P):
     """(rx, ry, rz) of rolling law ``rlaw`` (protocol: :mod:`.rolling`)."""
     raise NotImplementedError("a Numba dispatch stub: call it from compiled code")
 
@@ -110,10 +110,10 @@ def _tangential_force(tlaw, nlaw, fx, fy, fz, cvx, cvy, cvz, vn, nx, ny, nz, del
 
 
 @overload(rolling_torque, prefer_literal=True, inline="always")
-def _rolling_torque(rlaw, wx, wy, wz, fn_el, r_eff, P):
+def _rolling_torque(rlaw, wx, wy, wz, nx, ny, nz, fn_el, r_eff, P):
     kernel = _kernel(ROLLING, rlaw, "torque")
 
-    def impl(rlaw, wx, wy, wz, fn_el, r_eff, P):
-        return kernel(wx, wy, wz, fn_el, r_eff, P)
+    def impl(rlaw, wx, wy, wz, nx, ny, nz, fn_el, r_eff, P):
+        return kernel(wx, wy, wz, nx, ny, nz, fn_el, r_eff, P)
 
     return impl

@@ -36,5 +36,5 @@ def contact_force(nlaw, tlaw, rlaw, nx, ny, nz, delta, r_eff, m_eff, li, lj,
     fn, sq_sn_m = damping_normal_force(nlaw, fn_el, sn, m_eff, vn, P)
     fx, fy, fz, cx, cy, cz = tangential_force(tlaw, nlaw, fn * nx, fn * ny, fn * nz, cvx, cvy, cvz, vn, nx, ny, nz,
                                               delta, r_eff, m_eff, kn, sq_sn_m, fn, hist, k, P, dt)
-    rx, ry, rz = rolling_torque(rlaw, wrx, wry, wrz, fn_el, r_eff, P)
+    rx, ry, rz = rolling_torque(rlaw, wrx, wry, wrz, nx, ny, nz, fn_el, r_eff, P)
     return fx, fy, fz, cx, cy, cz, rx, ry, rz, fn_el

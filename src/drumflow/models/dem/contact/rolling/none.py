@@ -13,5 +13,5 @@ def pack(inputs) -> dict[int, float]:
 
 
 @njit(cache=True, fastmath=False, error_model="numpy", inline="always")
-def torque(wx, wy, wz, fn_el, r_eff, P):
+def torque(wx, wy, wz, nx, ny, nz, fn_el, r_eff, P):
     return 0.0, 0.0, 0.0
