@@ -26,6 +26,9 @@ ROLLING_FRICTION = 0.1     # CDT, particle-particle and particle-wall
 SKIN_M = 1e-3
 GRAVITY_M_S2 = 9.81
 
+#: drumflow's longest settling (it stops earlier once the charge is quiet)
+DRUMFLOW_SETTLE_MAX_S = 1.0
+
 SLICE_L_M = 0.010
 DRUM30_L_M = 0.030
 SLICE_N = 6594             # a third of the 30 mm drum's 19,782 (benchmarks/liggghts_glass20k)
@@ -136,8 +139,10 @@ wall_rolling_friction = {ROLLING_FRICTION!r}
 particle_count = {case.n_particles}
 time_step_s = {case.time_step_s:.3g}
 neighbour_skin_m = {SKIN_M!r}
-# settling: the drum at rest until the charge is quiet, at most settle_max_time_s
-settle_max_time_s = {plan.settle_s!r}
+# settling: the drum at rest until the charge is quiet, at most settle_max_time_s (drumflow
+# deposits a loose gas whose speeds are capped while it settles, so it needs longer than LIGGGHTS's
+# fixed {plan.settle_s!r} s; both start turning from rest)
+settle_max_time_s = {DRUMFLOW_SETTLE_MAX_S!r}
 duration_s = {plan.turn_s!r}
 snapshot_interval_s = {plan.frame_s!r}
 checkpoint_interval_s = 0.5

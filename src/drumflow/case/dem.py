@@ -86,7 +86,7 @@ class Lifters(BaseModel):
                              f"{gap:g} m)")
 
 
-class DemSettings(steady_state_settings(window_s=1.0, angle_tol_deg=1.5, ke_tol=0.3, settle_s=1.0,
+class DemSettings(steady_state_settings(window_s=1.0, angle_tol_deg=2.0, ke_tol=0.5, settle_s=1.0,
                                           smoothing_s=0.25)):
     """Settings of the ``dem`` model (``[model.dem]``)."""
 

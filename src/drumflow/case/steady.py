@@ -5,8 +5,9 @@ most ``steady_angle_tol_deg`` and the kinetic energy of the charge by at most ``
 its mean, both monitors first averaged over a trailing ``steady_smoothing_s``; with
 ``stop_at_steady`` it ends ``steady_settle_s`` later. The fields are the same for every model;
 their defaults differ where a model's monitors are noisier: the surface of a DEM charge of a few
-thousand particles fluctuates by about a degree from snapshot to snapshot, a continuum field's
-does not (no smoothing there).
+thousand particles fluctuates by about a degree from snapshot to snapshot and a rolling DEM bed
+breathes by about +-1 deg and +-20 % in kinetic energy (the DEM's defaults are about twice that);
+a continuum field's monitors do not (no smoothing there).
 """
 
 from __future__ import annotations

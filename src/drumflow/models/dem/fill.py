@@ -4,19 +4,22 @@ lower drum, settling, tagging.
 * Count: N from the fill degree J (003's J, 000's kappa) as the number of spheres whose volume is
   J pi R^2 L phi (phi the packing fraction at rest), or given directly; a mass M gives
   N = M / (rho v_mean).
-* Placement: sites of a simple cubic lattice of pitch 2 a_max (1 + gap) inside the cylinder
-  (r <= R - a_max (1 + gap)) and between the end walls, taken from the lowest up (ties broken at
-  random with the seed); each particle gets a random offset inside its site's free margin, so no two
-  particles overlap and none touches a wall (or a lifter). If the drum has fewer sites than particles, it fails at
-  once with a message (bounded work, never a hang).
+* Placement: a random loose gas in the lower drum (random sequential addition, largest first):
+  uniform candidates inside the cylinder (r <= R - a_max (1 + gap)), below the chord that holds the
+  charge at a solid fraction of 0.25, between the end walls, kept when they keep a gap from every
+  sphere kept before; so no two particles overlap and none touches a wall (or a lifter), and the
+  packing that settles from it is random, with a wall layer as dense and interlocked as a poured
+  bed's. (A lattice start leaves a sparse, weakly connected layer on the curved wall, whose spheres
+  roll like ball bearings and let the whole bed slip on the wall: the 75 mm drum's 10 mm slice at
+  10 rpm slipped at 0.45 of the drum's speed from a lattice start and was carried with the drum
+  from a poured LIGGGHTS packing, with the same contact laws.) If the drum cannot take the
+  particles it fails at once with a message (bounded work, never a hang).
 * Settling: the drum at rest under gravity until the kinetic energy is below ratio * N m g d, or a
-  time limit (then a warning is logged and the run goes on). The placement's lattice is looser than
-  the settled bed (solid fraction 0.45 against about 0.6), so the top of the bed falls by about a
-  quarter of its depth; to keep that fall gentle, every particle's speed is capped at sqrt(2 g d)
-  (a fall through one diameter) after each chunk of 200 steps while settling, so no impact is much
-  faster than that plus what gravity adds within a chunk (g 200 dt). The largest speed seen
-  (sampled at the chunk ends, before the cap: the largest impact speed) and the settling time are
-  reported.
+  time limit (then a warning is logged and the run goes on). The gas falls onto the bed; to keep
+  that gentle, every particle's speed is capped at sqrt(2 g d) (a fall through one diameter) after
+  each chunk of 200 steps while settling, so no impact is much faster than that plus what gravity
+  adds within a chunk (g 200 dt). The largest speed seen (sampled at the chunk ends, before the
+  cap: the largest impact speed) and the settling time are reported.
 * Tags (003 Fig. 3): side_by_side: 1 for x > 0 (the rising side), else 0; front_to_back: 1 for
   z > L/2; by_size: 1 for the large species (binary) or diameter above the median (normal).
 """
@@ -26,6 +29,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from scipy.spatial import cKDTree
 
 from drumflow.case.dem import SizeDistribution
 from drumflow.models.dem.walls.lifters import inside_lifters
@@ -71,50 +75,112 @@ def fill_volume(fill: float, radius: float, length: float, packing: float) -> fl
     return fill * math.pi * radius**2 * length * packing
 
 
+#: solid fraction of the random loose gas the particles are placed in (random sequential addition
+#: jams near 0.38; 0.25 leaves room for the rejection sampling to finish quickly)
+PLACEMENT_SOLID_FRACTION = 0.25
+#: rounds of candidates before the placement gives up
+PLACEMENT_ROUNDS = 200
+
+
+def _segment_height(area: float, radius: float) -> float:
+    """Height y_top above which a disc of ``radius`` (centre at 0) leaves ``area`` below: the chord
+    y = y_top cutting off a lower segment of that area (bisection; the whole disc when larger)."""
+    if area >= math.pi * radius * radius:
+        return radius
+    lo, hi = -radius, radius
+    for _ in range(60):
+        y = 0.5 * (lo + hi)
+        th = math.acos(-y / radius)  # half-angle of the segment below y, seen from the centre
+        seg = radius * radius * (th - math.sin(th) * math.cos(th))
+        lo, hi = (y, hi) if seg < area else (lo, y)
+    return 0.5 * (lo + hi)
+
+
 def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng: np.random.Generator,
                         periodic: bool = False, gap: float = 0.05,
                         lifters: tuple[int, float, float] | None = None) -> np.ndarray:
-    """Non-overlapping centres for ``diameters`` from the bottom of the drum up (see module doc).
+    """Non-overlapping centres for ``diameters``: a random loose gas in the lower drum (module doc).
 
-    ``lifters`` = (count, height, thickness): sites closer than half a pitch to a plate (at its t = 0
-    angle) are left out, so no particle starts inside or touching a lifter."""
+    Random sequential addition, largest spheres first, in rounds of uniformly drawn candidates:
+    inside r <= R - a (1 + gap), y below the chord that holds the solid at
+    ``PLACEMENT_SOLID_FRACTION`` (the whole drum when needed), z between the end walls (a margin
+    a (1 + gap)) or anywhere in a periodic length; a candidate is kept when it keeps a gap of
+    ``gap`` times the sum of radii from every kept sphere and every other candidate of its round;
+    a round that keeps less than 5 % of what it still needs raises the chord by a diameter.
+    ``lifters`` = (count, height, thickness): candidates closer than a (1 + gap) to a plate (at
+    its t = 0 angle) are dropped. Raises :class:`FillError` when the drum cannot take them."""
     n = diameters.size
-    a_max = 0.5 * float(diameters.max())
-    pitch = 2.0 * a_max * (1.0 + gap)
-    r_max = radius - 0.5 * pitch
-    if r_max <= 0:
-        raise FillError(f"particles of diameter {2 * a_max:g} m do not fit in a drum of radius {radius:g} m")
-    if periodic:
-        nz = max(1, int(length / pitch))
-        zs = (np.arange(nz) + 0.5) * (length / nz)
-    else:
-        nz = int((length - pitch) / pitch) + 1 if length >= pitch else 0
-        zs = 0.5 * pitch + np.arange(nz) * pitch if nz else np.zeros(0)
-        zs += 0.5 * (length - (nz - 1) * pitch - pitch) if nz else 0.0
-    m = int(r_max / pitch)
-    g = np.arange(-m, m + 1) * pitch
-    gx, gy = np.meshgrid(g, g, indexing="ij")
-    inside = gx**2 + gy**2 <= r_max**2
-    if lifters is not None and lifters[0] > 0:
-        inside &= ~inside_lifters(gx, gy, lifters[0], radius, lifters[1], lifters[2], 0.5 * pitch)
-    sx, sy = gx[inside], gy[inside]
-    sites_per_layer = sx.size
-    total = sites_per_layer * zs.size
-    if total < n:
+    radii = 0.5 * np.asarray(diameters, float)
+    a_max = float(radii.max())
+    margin = a_max * (1.0 + gap)
+    r_in = radius - margin
+    z_lo, z_hi = (0.0, length) if periodic else (margin, length - margin)
+    if r_in <= 0 or z_hi <= z_lo:
+        raise FillError(f"particles of diameter {2 * a_max:g} m do not fit in a drum of radius {radius:g} m "
+                        f"and length {length:g} m")
+    solid = float(np.sum(4.0 / 3.0 * math.pi * radii**3))
+    y_top = _segment_height(solid / (PLACEMENT_SOLID_FRACTION * (z_hi - z_lo)), r_in)
+    order = np.argsort(-radii, kind="stable")  # largest first
+    pos = np.zeros((n, 3))
+    done = np.zeros(n, bool)
+    box = length if periodic else None
+    tree, tree_radii = None, np.zeros(0)
+    for _ in range(PLACEMENT_ROUNDS):
+        want = order[~done[order]]
+        if want.size == 0:
+            break
+        m = 4 * want.size + 64
+        c = np.column_stack([rng.uniform(-r_in, r_in, m), rng.uniform(-r_in, y_top, m), rng.uniform(z_lo, z_hi, m)])
+        ok = np.hypot(c[:, 0], c[:, 1]) <= r_in
+        if lifters is not None and lifters[0] > 0:
+            ok &= ~inside_lifters(c[:, 0], c[:, 1], lifters[0], radius, lifters[1], lifters[2], margin)
+        c = c[ok][: want.size]
+        slots = want[: c.shape[0]]  # candidate k is tried for particle slots[k], with its radius
+        a_c = radii[slots]
+        keep = np.ones(c.shape[0], bool)
+        if tree is not None:
+            d, j = tree.query(_wrapped(c, box), k=16, distance_upper_bound=(a_max + a_c.max()) * (1 + gap))
+            near = np.isfinite(d)
+            hit = near & (d < (a_c[:, None] + tree_radii[np.where(near, j, 0)]) * (1 + gap))
+            keep &= ~hit.any(axis=1)
+        own = cKDTree(_wrapped(c, box), boxsize=_boxsize(box))
+        pairs = own.query_pairs(2.0 * a_max * (1 + gap), output_type="ndarray")
+        if pairs.size:
+            dist = np.linalg.norm(_separation(c[pairs[:, 0]], c[pairs[:, 1]], box), axis=1)
+            clash = pairs[dist < (a_c[pairs[:, 0]] + a_c[pairs[:, 1]]) * (1 + gap)]
+            keep[clash[:, 1]] = False  # the later of two clashing candidates goes
+        pos[slots[keep]] = c[keep]
+        done[slots[keep]] = True
+        if keep.sum() < 0.05 * want.size:  # the gas is nearly jammed: room above it
+            y_top = min(r_in, y_top + 2.0 * a_max)
+        tree, tree_radii = cKDTree(_wrapped(pos[done], box), boxsize=_boxsize(box)), radii[done]
+    placed = int(done.sum())
+    if placed < n:
         raise FillError(
             f"cannot place {n} particles of diameter up to {2 * a_max:g} m: the drum (R = {radius:g} m, "
-            f"L = {length:g} m) holds at most {total} on the placement lattice; lower the fill or the "
-            "particle count, or use a larger drum")
-    X = np.repeat(sx, zs.size)
-    Y = np.repeat(sy, zs.size)
-    Z = np.tile(zs, sites_per_layer)
-    key = Y + 1e-6 * pitch * rng.random(total)  # lowest first, random ties
-    chosen = np.argsort(key, kind="stable")[:n]
-    pos = np.stack([X[chosen], Y[chosen], Z[chosen]], axis=1)
-    # random offset inside each site's margin (keeps every pair apart)
-    margin = np.maximum(0.5 * pitch - 0.5 * diameters, 0.0)[:, None] * 0.9
-    pos += rng.uniform(-1.0, 1.0, (n, 3)) * margin / math.sqrt(3.0)
+            f"L = {length:g} m) took {placed} as a loose random gas; lower the fill or the particle count, "
+            "or use a larger drum")
     return pos
+
+
+def _boxsize(period: float | None):
+    return None if period is None else [1e9, 1e9, period]
+
+
+def _wrapped(c: np.ndarray, period: float | None) -> np.ndarray:
+    """Points for a KD-tree: shifted to positive x, y (a periodic tree needs them) and z wrapped."""
+    if period is None:
+        return c
+    w = c + np.array([5e8, 5e8, 0.0])
+    w[:, 2] = np.mod(w[:, 2], period)
+    return w
+
+
+def _separation(p: np.ndarray, q: np.ndarray, period: float | None) -> np.ndarray:
+    d = p - q
+    if period is not None:
+        d[:, 2] -= period * np.round(d[:, 2] / period)
+    return d
 
 
 def tag_particles(position: np.ndarray, diameters: np.ndarray, how: str, length: float) -> np.ndarray:

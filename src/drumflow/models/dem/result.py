@@ -25,8 +25,10 @@ from drumflow.core.frames import ParticleFrames
 from drumflow.core.result import FigureRequest, ModelResult
 
 #: the measured metrics a DEM run reports
-MEASURED_KEYS = ("regime", "froude_modified", "angle_of_repose_deg", "flowing_depth_m", "surface_velocity_max_m_s",
-                 "zone_mass_fractions", "mixing")
+MEASURED_KEYS = ("regime", "froude_modified", "angle_of_repose_deg", "angle_of_repose_stderr_deg",
+                 "angle_of_repose_frame_std_deg", "angle_of_repose_n_eff", "omega_measured_rad_s", "flowing_depth_m",
+                 "surface_velocity_max_m_s", "slumping_lower_angle_deg", "slumping_upper_angle_deg",
+                 "slumping_period_s", "zone_mass_fractions", "mixing")
 
 
 def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
