@@ -84,8 +84,9 @@ def test_bounce_on_a_static_lifter_has_the_wall_restitution():
 
 def test_count_zero_is_bit_identical_to_the_engine_before_lifters():
     """With count = 0 the lifters are compiled out: a 40-sphere run in a rotating drum reproduces,
-    bit for bit, the trajectory saved by the engine before lifters existed
-    (data/count0_reference.npz; the set-up below is the one that wrote it)."""
+    bit for bit, its saved trajectory (data/count0_reference.npz; the set-up below is the one that
+    wrote it; rewrite it only when the contact laws are meant to change, as the CDT's twisting
+    part was removed)."""
     ref = np.load(DATA / "count0_reference.npz")
     rng = np.random.default_rng(3)
     R = 0.012
