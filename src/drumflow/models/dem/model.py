@@ -51,7 +51,6 @@ class Setup:
     reference_time_s: float  # Rayleigh time (hertz) or contact time (linear)
     reference_name: str
     linear_stiffness_n_m: float
-    time_step_limit_s: float  # the stable limit of the contact law (:mod:`.stability`)
 
 
 def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> Setup:
@@ -106,7 +105,7 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
         rocking_frequency_hz=rock_frequency_hz(omega, s.rocking_cycles_per_revolution),
         sort_particles=s.sort_particles, threads=s.threads, lifter_count=s.lifters.count,
         lifter_height_m=s.lifters.height_m, lifter_thickness_m=s.lifters.thickness_m)
-    return Setup(cfg, dt, t_ref, name, k1, dt_max)
+    return Setup(cfg, dt, t_ref, name, k1)
 
 
 def initial_state(case, s: DemSettings) -> ParticleState:
@@ -271,7 +270,7 @@ class DemModel:
         reason = guard(self.engine, self.setup, self.energy_bound_j)
         if reason is None:
             record_overlaps(self.records, self.engine.time, self.engine.overlap_ratio, self.log)
-            self.engine.max_overlap_ratio(reset=True)
+            self.engine.overlap_ratio[:] = 0.0  # the next chunk's overlaps start afresh
         return reason
 
     def stop_step(self) -> int:
