@@ -18,8 +18,8 @@ resolved (``inertial_number_i0``, ``restitution_coefficient``, ``internal_fricti
 ``wall_friction``, ``wall_restitution``, ``end_wall_friction`` from the material;
 ``dilatancy_phi_c`` from ``phi_max_eq11``; ``viscosity_max_pa_s`` infinite), plus
 ``particle_density_kg_m3``, ``particle_diameter_m``, ``mu_s``, ``mu_d`` (the material),
-``fluid_density_kg_m3``, ``fluid_viscosity_pa_s`` (the fluid), ``drum_length_m`` and
-``solid_stress_phi_max`` (the ``phi_max`` of the solid stress in use). A field not named in the
+``fluid_density_kg_m3``, ``fluid_viscosity_pa_s`` (the fluid), ``drum_length_m``,
+``end_walls_turning`` (the drum's ``end_walls`` is ``rotating``) and ``solid_stress_phi_max`` (the ``phi_max`` of the solid stress in use). A field not named in the
 row keeps its dataclass default.
 
 Adding a closure is one file and one line. For example, Di Felice's drag (Di Felice 1994, Int. J.
@@ -93,7 +93,8 @@ CLOSURE_REGISTRY: dict[str, dict[str, tuple[str, str]]] = {
                             "wall_restitution"),
     },
     "end_walls": {
-        "coulomb": (f"{_CLOSURES}.end_walls:CoulombEndWalls", "friction=end_wall_friction length=drum_length_m"),
+        "coulomb": (f"{_CLOSURES}.end_walls:CoulombEndWalls", "friction=end_wall_friction length=drum_length_m "
+                    "turning=end_walls_turning velocity_reg=end_wall_slip_reg_m_s"),
         "none": (f"{_CLOSURES}.end_walls:NoEndWalls", ""),
     },
 }

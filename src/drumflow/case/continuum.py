@@ -128,6 +128,11 @@ class ContinuumNumerics(BaseModel):
         description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) in the mu(I) and frictional "
         "viscosities [1/s] (validation/continuum_regularisation: the angle stops changing as it falls)",
     )
+    end_wall_slip_reg_m_s: float = Field(
+        1e-4, gt=0, le=0.1,
+        description="u_reg of the end-wall friction's u'/sqrt(|u'|^2 + u_reg^2) [m/s] (docs/models/continuum-walls.md: "
+        "the default case's angle moves by +0.003 deg from 1e-4 to 1e-5 and by -0.04 deg at 1e-3)",
+    )
     viscosity_max_pa_s: float | None = Field(
         None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"
     )

@@ -136,8 +136,8 @@ def predictor(solver, dt: float, f: FaceForces):
     w_f = rho_f * op.inflow_rate(Qfx, Qfy, g.alpha, h)
     A_s = phie * rho_s / dt + K + w_s + Kw
     A_f = phif * rho_f / dt + K + Dv + w_f
-    bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + f.Fsx + Kw * solver.urx
-    bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + f.Fsy + Kw * solver.ury
+    bsu = phie * rho_s * s.us / dt - rho_s * adv_su + w_s * s.us + f.Fsx + Kw * solver.ewx
+    bsv = phie * rho_s * s.vs / dt - rho_s * adv_sv + w_s * s.vs + f.Fsy + Kw * solver.ewy
     bfu = phif * rho_f * s.uf / dt - rho_f * adv_fu + w_f * s.uf + f.Ffx + visc_fu + Dv * solver.urx
     bfv = phif * rho_f * s.vf / dt - rho_f * adv_fv + w_f * s.vf + f.Ffy + visc_fv + Dv * solver.ury
     A_eff = A_s - K * K / A_f

@@ -80,8 +80,9 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     omega = case.operation.omega_rad_s
     g = case.operation.gravity_m_s2
     grid = drum_grid(R, s.cell_size_over_radius, merge_threshold=numerical_setting(s, "cut_cell_merge_alpha"))
-    # the end-wall friction closure needs the drum's axial length
-    closures = build_closures(s, case.material, case.fluid, drum_length_m=case.drum.length_m)
+    # the end-wall friction closure needs the drum's axial length and how its end walls move
+    closures = build_closures(s, case.material, case.fluid, drum_length_m=case.drum.length_m,
+                              drum_end_walls=case.drum.end_walls)
     try:
         solver = ContinuumSolver(grid, closures, case.material.particle_density_kg_m3, case.fluid.density_kg_m3,
                                  case.fluid.viscosity_pa_s, gravity=(0.0, -g), walls=WallMotion(omega=omega),

@@ -178,6 +178,8 @@ class ContinuumSolver:
         self._stress_solver = NonsymmetricSolver(np.stack([cells, cells + self.n], axis=1).ravel())
         self.urx, self.ury = walls.velocity(grid.cx, grid.cy)
         self.wvx, self.wvy = walls.velocity(grid.wall_x, grid.wall_y)
+        # the end walls' velocity at the cells (the drum's rigid rotation when they turn with it)
+        self.ewx, self.ewy = self.end_walls.wall_velocity(self.urx, self.ury)
         self.state = Fields.zeros(grid.shape)
         # the walls hold the solids with no-slip, or (Johnson-Jackson) by a wall stress on a free-slip
         # stress operator (.stress_solve.wall_friction_triplets); the fluid keeps its no-slip wall either way
@@ -551,9 +553,9 @@ class ContinuumSolver:
         phi = s.phi
         k_res = self.rho_s * o.phi_res / o.tau_res
         K = np.where(act, self._drag_coefficient() + k_res, 0.0)
-        # end-wall friction: a point-implicit drag of the solids towards the rigid (wall) motion
+        # end-wall friction: a point-implicit drag of the solids towards the end walls' motion
         Kw = np.where(act & (phi > o.phi_cfl),
-                      self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.urx, s.vs - self.ury)), 0.0)
+                      self.end_walls.coefficient(s.p_s, np.hypot(s.us - self.ewx, s.vs - self.ewy)), 0.0)
         forces = face_forces(self, K, Kw)
         star = predictor(self, dt, forces)
         (Usx, Usy), (cpx, cpy) = project(self, dt, forces, star)

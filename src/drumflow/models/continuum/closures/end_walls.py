@@ -8,9 +8,12 @@ Janssen coefficient of 1), the force per unit volume on the solid phase is::
 
     f_w = - (2 mu_w / L) p_s  u' / |u'|,          u' = u_s - (omega e_z x r)          (1)
 
-``mu_w`` the grain-wall friction coefficient, ``u'`` the solid velocity relative to the end walls
-(they turn with the drum, so ``u'`` is the deviation from rigid rotation). The term is zero in the
-passive bed (``u' = 0``) and acts only where the grains slide past the walls: in the flowing layer.
+``mu_w`` the grain-wall friction coefficient, ``u'`` the solid velocity relative to the end walls.
+The walls move as the case's ``drum.end_walls`` says: turning with the drum (``rotating``, 001's drum),
+``u' = u_s - omega e_z x r``, the deviation from rigid rotation, zero in the passive bed, so that the
+term acts only where the grains slide past the walls, in the flowing layer; at rest (``static``),
+``u' = u_s``, so the walls also brake the bed carried up with the drum; a periodic drum has no end
+walls (:class:`NoEndWalls`).
 This is the side-wall friction of narrow-channel flows, Jop, Forterre & Pouliquen (2005, J. Fluid
 Mech. 541, 167), eq 2.4: ``mu_w p h / W`` per unit area of a layer of depth ``h`` between walls ``W``
 apart, which is (1) integrated over the depth. It is drumflow's addition to 001's model (001 eqs 1-7
@@ -38,19 +41,25 @@ class NoEndWalls:
     """A drum without end-wall friction (an infinitely long drum, or periodic ends)."""
 
     name: ClassVar[str] = "none"
+    turning: ClassVar[bool] = True
 
     def coefficient(self, p_s, slip_speed) -> np.ndarray:
         return np.zeros_like(np.asarray(p_s, dtype=float))
+
+    def wall_velocity(self, rigid_x, rigid_y) -> tuple[np.ndarray, np.ndarray]:
+        return rigid_x, rigid_y
 
 
 @dataclass(frozen=True)
 class CoulombEndWalls:
     """Eq (2): two flat Coulomb end walls ``length`` [m] apart, friction ``friction`` [-],
-    regularising speed ``velocity_reg`` [m/s]."""
+    regularising speed ``velocity_reg`` [m/s]; ``turning``: the walls turn with the drum (else they
+    are at rest)."""
 
     friction: float
     length: float
     velocity_reg: float = 1e-4
+    turning: bool = True
 
     name: ClassVar[str] = "coulomb"
 
@@ -61,6 +70,12 @@ class CoulombEndWalls:
             raise ValueError(f"end-wall friction coefficient must be >= 0 (got {self.friction})")
         if not self.velocity_reg > 0:
             raise ValueError(f"end-wall regularising speed must be > 0 (got {self.velocity_reg})")
+
+    def wall_velocity(self, rigid_x, rigid_y) -> tuple[np.ndarray, np.ndarray]:
+        """The end walls' velocity at the cells, given the drum's rigid rotation there."""
+        if self.turning:
+            return rigid_x, rigid_y
+        return np.zeros_like(rigid_x), np.zeros_like(rigid_y)
 
     def coefficient(self, p_s, slip_speed) -> np.ndarray:
         """``K_w`` of eq (2) [kg/(m^3 s)] for the granular pressure ``p_s`` [Pa] and the speed

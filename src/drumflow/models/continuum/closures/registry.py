@@ -71,7 +71,8 @@ def _given(value, default):
     return value if value is not None else default
 
 
-def closure_inputs(settings, material, fluid, drum_length_m: float | None = None) -> dict[str, Any]:
+def closure_inputs(settings, material, fluid, drum_length_m: float | None = None,
+                   drum_end_walls: str = "rotating") -> dict[str, Any]:
     """The inputs the closures' parameters take: every key of ``settings``
     (:class:`drumflow.case.continuum.ContinuumSettings`) and of its ``numerics`` with each absent
     value resolved, plus the material's, the fluid's and the drum's values (the vocabulary of
@@ -88,6 +89,7 @@ def closure_inputs(settings, material, fluid, drum_length_m: float | None = None
         fluid_density_kg_m3=fluid.density_kg_m3,
         fluid_viscosity_pa_s=fluid.viscosity_pa_s,
         drum_length_m=None if drum_length_m is None else float(drum_length_m),
+        end_walls_turning=drum_end_walls == "rotating",
         inertial_number_i0=_given(settings.inertial_number_i0, getattr(material, "inertial_number_i0", _I0_JOP)),
         restitution_coefficient=e,
         dilatancy_phi_c=_given(settings.dilatancy_phi_c, settings.phi_max_eq11),
@@ -111,18 +113,21 @@ def build_closure(family: str, name: str, inputs: dict[str, Any]):
     return cls(**{parameter: inputs[source] for parameter, source in parameters.items()})
 
 
-def build_closures(settings, material, fluid, drum_length_m: float | None = None) -> ClosureSet:
+def build_closures(settings, material, fluid, drum_length_m: float | None = None,
+                   drum_end_walls: str = "rotating") -> ClosureSet:
     """The :class:`ClosureSet` of validated ``settings``
     (:class:`drumflow.case.continuum.ContinuumSettings`) for a material
-    (:class:`drumflow.case.materials.Material` or the case's material section) and a fluid; the
-    end-wall friction needs the drum's axial length ``drum_length_m`` (without it: no end-wall
+    (:class:`drumflow.case.materials.Material` or the case's material section) and a fluid. The
+    end-wall friction follows the drum (``drum.end_walls``): walls turning with the drum
+    (``rotating``), walls at rest (``static``), or none (``periodic``: an axially periodic drum has
+    no end walls); it needs the drum's axial length ``drum_length_m`` (without it: no end-wall
     friction). The solid stress is the sum of the chosen solid stress and frictional stress."""
-    inputs = closure_inputs(settings, material, fluid, drum_length_m)
+    inputs = closure_inputs(settings, material, fluid, drum_length_m, drum_end_walls)
     main = build_closure("solid_stress", settings.solid_stress, inputs)
     # the Johnson-Jackson wall's packing limit is that of the solid stress in use
     inputs["solid_stress_phi_max"] = getattr(main, "phi_max", None)
     friction = build_closure("frictional", settings.frictional or "none", inputs)
-    end_walls = settings.end_walls if drum_length_m is not None else "none"
+    end_walls = settings.end_walls if drum_length_m is not None and drum_end_walls != "periodic" else "none"
     return ClosureSet(
         drag=build_closure("drag", settings.drag, inputs),
         solid_stress=SolidStressSum((main, friction)),
