@@ -25,8 +25,8 @@ def test_schaeffer_imposes_sin_phi_exactly(p, gamma):
 def test_schaeffer_caps_the_slope_at_atan_sin_phi():
     # atan(sin 28.5 deg) = atan(0.47716) = 25.51 deg, below the 31-39 deg of 001's drums
     assert fr.max_slope_angle_deg(SIN_285) == pytest.approx(25.5085, abs=1e-3)
-    # the angle a Schaeffer bed needs to stand at 33.7 deg: asin(tan 33.7 deg) = asin(0.66692) = 41.83 deg
-    assert math.degrees(math.asin(math.tan(math.radians(33.7)))) == pytest.approx(41.83, abs=0.01)
+    # a Schaeffer bed stands at 33.7 deg only with phi = asin(tan 33.7 deg) = asin(0.66692) = 41.83 deg
+    assert fr.max_slope_angle_deg(math.sin(math.radians(41.83))) == pytest.approx(33.7, abs=0.01)
     # regularised, it never exceeds sin(phi)
     for gamma in (1e-5, 1e-3, 1.0):
         assert fr.imposed_friction_schaeffer(SIN_285, gamma, 1e-3) < SIN_285
