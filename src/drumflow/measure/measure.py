@@ -200,6 +200,13 @@ def resolve_case(case: Case | str | Path | None) -> Optional[Case]:
     return load_case(case)
 
 
+def result_folder_case(source) -> Optional[Case]:
+    """The case of a drumflow result folder (its ``case.toml``), None for any other source."""
+    if isinstance(source, (str, Path)) and Path(source).is_dir() and (Path(source) / "case.toml").is_file():
+        return load_case(Path(source) / "case.toml")
+    return None
+
+
 def resolve_geometry(source: ParticleFrames, geometry: DrumGeometry | None = None, case: Case | None = None) -> DrumGeometry:
     """Explicit geometry, else the case's (axis z through the origin), else inferred from the data."""
     if geometry is not None:
@@ -219,10 +226,11 @@ def analyse_source(source, geometry: DrumGeometry | None = None, case: Case | st
                    kernel_width_m: float | None = None, image_circle=None) -> Measurement | ImageMeasurement:
     """Measure any source: a path or glob of a LAMMPS/LIGGGHTS dump, VTK .vtp/.vtu/.pvd, a drumflow
     result folder, end-view images or continuum fields (.nc), or :class:`ParticleFrames` or an
-    xarray Dataset (``image_circle`` gives an image's drum circle instead of finding it). The
-    metrics (``metrics.json``'s keys, ``model = "measured"``, ``source_kind``) are ``.metrics``."""
+    xarray Dataset (``image_circle`` gives an image's drum circle instead of finding it). Without
+    ``case``, a result folder is measured with its own ``case.toml``. The metrics
+    (``metrics.json``'s keys, ``model = "measured"``, ``source_kind``) are ``.metrics``."""
     start = time.perf_counter()
-    case = resolve_case(case)
+    case = resolve_case(case) if case is not None else result_folder_case(source)
     if isinstance(source, ParticleFrames) or _is_dataset(source):
         data = source
     else:

@@ -340,3 +340,12 @@ def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     assert phi_max < 0.585 and speed < 0.3, (phi_max, speed)
     phi_max, speed = after(60, 0.0)
     assert phi_max > 0.6 and speed > 0.3, (phi_max, speed)
+
+
+def test_a_result_folder_is_measured_with_its_own_case(full_run):
+    """``drumflow measure RESULT_FOLDER`` needs no --case: the folder's case.toml gives the drum
+    (without it, continuum fields are refused for want of a drum)."""
+    m = api.measure(full_run.directory)
+    assert m["source_kind"] == "continuum"
+    assert m["omega_rad_s"] == pytest.approx(10.0 * 2 * math.pi / 60)
+    assert m["n_frames"] == 5 and math.isfinite(m["angle_of_repose_deg"])
