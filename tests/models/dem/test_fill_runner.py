@@ -154,3 +154,29 @@ def test_ctrl_c_writes_a_checkpoint_and_resume_continues_the_trajectory(tmp_path
     b = load_snapshots(cut / "particles").frames[-1]
     np.testing.assert_array_equal(a.position, b.position)
     np.testing.assert_array_equal(a.omega, b.omega)
+
+
+def test_a_charge_the_drum_cannot_take_as_one_gas_is_poured_in_several(tmp_path):
+    """Fill 0.6 of a drum 17 diameters across needs 0.58 of the free volume as spheres, more than
+    random sequential addition holds (it jams near 0.38): one pour is refused, and the filling pours
+    the gas that fits, settles it and pours the rest above the bed. Every particle is in once
+    (ids 0 .. N-1), inside the drum, no two overlapping by more than 5 % of a diameter, and the
+    bed is settled."""
+    from scipy.spatial import cKDTree
+
+    from drumflow.models.dem.model import filled_engine, initial_state
+
+    case = small_case(tmp_path, fill=0.6)
+    s = quick()
+    with pytest.raises(FillError, match="in one pour"):
+        initial_state(case, s)
+    eng, _, info = filled_engine(case, s, RunLog())
+    st = eng.state
+    expected = 0.6 * math.pi * R**2 * L * case.material.packing_fraction / (math.pi / 6 * D**3)
+    assert info["fill_pours"] >= 2 and info["settled"]
+    assert st.n == int(round(expected))
+    assert sorted(st.ids.tolist()) == list(range(st.n))
+    assert np.all(np.hypot(st.position[:, 0], st.position[:, 1]) + st.radius < R + 0.05 * D)
+    assert np.all((st.position[:, 2] > 0) & (st.position[:, 2] < L))
+    gaps = [np.linalg.norm(st.position[i] - st.position[j]) for i, j in cKDTree(st.position).query_pairs(D)]
+    assert min(gaps) > 0.95 * D

@@ -17,8 +17,9 @@ lower drum, settling, tagging.
 * Settling: the drum at rest under gravity until the kinetic energy is below ratio * N m g d, or a
   time limit (then a warning is logged and the run goes on). The gas falls onto the bed; to keep
   that gentle, every particle's speed is capped at sqrt(2 g d) (a fall through one diameter) after
-  each chunk of 200 steps while settling, so no impact is much faster than that plus what gravity
-  adds within a chunk (g 200 dt). The largest speed seen (sampled at the chunk ends, before the
+  each chunk of 200 steps while settling (fewer when 200 steps last longer than half the time of a
+  fall through one diameter), so no impact is much faster than the cap plus what gravity adds
+  within a chunk (at most half the cap). The largest speed seen (sampled at the chunk ends, before the
   cap: the largest impact speed) and the settling time are reported.
 * Tags (003 Fig. 3): side_by_side: 1 for x > 0 (the rising side), else 0; front_to_back: 1 for
   z > L/2; by_size: 1 for the large species (binary) or diameter above the median (normal).
@@ -80,6 +81,8 @@ def fill_volume(fill: float, radius: float, length: float, packing: float) -> fl
 PLACEMENT_SOLID_FRACTION = 0.25
 #: rounds of candidates before the placement gives up
 PLACEMENT_ROUNDS = 200
+#: pours (gas placed, then settled) before a charge the drum cannot take is refused
+MAX_POURS = 8
 
 
 def _segment_height(area: float, radius: float) -> float:
@@ -99,16 +102,31 @@ def _segment_height(area: float, radius: float) -> float:
 def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng: np.random.Generator,
                         periodic: bool = False, gap: float = 0.05,
                         lifters: tuple[int, float, float] | None = None) -> np.ndarray:
-    """Non-overlapping centres for ``diameters``: a random loose gas in the lower drum (module doc).
+    """Non-overlapping centres for ``diameters``: a random loose gas in the lower drum (module doc;
+    :func:`random_gas`). Raises :class:`FillError` when the drum cannot take them in one pour."""
+    pos, placed = random_gas(diameters, radius, length, rng, periodic, gap, lifters)
+    if not placed.all():
+        raise FillError(
+            f"cannot place {diameters.size} particles of diameter up to {float(np.max(diameters)):g} m: the drum "
+            f"(R = {radius:g} m, L = {length:g} m) took {int(placed.sum())} as a loose random gas; lower the fill or "
+            "the particle count, or use a larger drum")
+    return pos
+
+
+def random_gas(diameters: np.ndarray, radius: float, length: float, rng: np.random.Generator,
+               periodic: bool = False, gap: float = 0.05, lifters: tuple[int, float, float] | None = None,
+               obstacles: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(centres, placed): as many of ``diameters`` as a random loose gas takes, the others unplaced.
 
     Random sequential addition, largest spheres first, in rounds of uniformly drawn candidates:
     inside r <= R - a (1 + gap), y below the chord that holds the solid at
     ``PLACEMENT_SOLID_FRACTION`` (the whole drum when needed), z between the end walls (a margin
     a (1 + gap)) or anywhere in a periodic length; a candidate is kept when it keeps a gap of
-    ``gap`` times the sum of radii from every kept sphere and every other candidate of its round;
-    a round that keeps less than 5 % of what it still needs raises the chord by a diameter.
+    ``gap`` times the sum of radii from every kept sphere, every sphere of ``obstacles``
+    (positions, radii: a bed already in the drum) and every other candidate of its round; a round
+    that keeps less than 5 % of what it still needs raises the chord by a diameter.
     ``lifters`` = (count, height, thickness): candidates closer than a (1 + gap) to a plate (at
-    its t = 0 angle) are dropped. Raises :class:`FillError` when the drum cannot take them."""
+    its t = 0 angle) are dropped. Gives up after ``PLACEMENT_ROUNDS`` rounds."""
     n = diameters.size
     radii = 0.5 * np.asarray(diameters, float)
     a_max = float(radii.max())
@@ -119,12 +137,17 @@ def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng
         raise FillError(f"particles of diameter {2 * a_max:g} m do not fit in a drum of radius {radius:g} m "
                         f"and length {length:g} m")
     solid = float(np.sum(4.0 / 3.0 * math.pi * radii**3))
+    ob_pos, ob_radii = (np.zeros((0, 3)), np.zeros(0)) if obstacles is None else obstacles
+    if ob_radii.size:
+        solid += float(np.sum(4.0 / 3.0 * math.pi * ob_radii**3))
+        a_max = max(a_max, float(ob_radii.max()))
     y_top = _segment_height(solid / (PLACEMENT_SOLID_FRACTION * (z_hi - z_lo)), r_in)
     order = np.argsort(-radii, kind="stable")  # largest first
     pos = np.zeros((n, 3))
     done = np.zeros(n, bool)
     box = length if periodic else None
-    tree, tree_radii = None, np.zeros(0)
+    tree = cKDTree(_wrapped(ob_pos, box), boxsize=_boxsize(box)) if ob_radii.size else None
+    tree_radii = ob_radii
     for _ in range(PLACEMENT_ROUNDS):
         want = order[~done[order]]
         if want.size == 0:
@@ -153,14 +176,9 @@ def place_in_lower_drum(diameters: np.ndarray, radius: float, length: float, rng
         done[slots[keep]] = True
         if keep.sum() < 0.05 * want.size:  # the gas is nearly jammed: room above it
             y_top = min(r_in, y_top + 2.0 * a_max)
-        tree, tree_radii = cKDTree(_wrapped(pos[done], box), boxsize=_boxsize(box)), radii[done]
-    placed = int(done.sum())
-    if placed < n:
-        raise FillError(
-            f"cannot place {n} particles of diameter up to {2 * a_max:g} m: the drum (R = {radius:g} m, "
-            f"L = {length:g} m) took {placed} as a loose random gas; lower the fill or the particle count, "
-            "or use a larger drum")
-    return pos
+        tree = cKDTree(_wrapped(np.vstack([ob_pos, pos[done]]), box), boxsize=_boxsize(box))
+        tree_radii = np.concatenate([ob_radii, radii[done]])
+    return pos, done
 
 
 def _boxsize(period: float | None):
@@ -194,7 +212,18 @@ def tag_particles(position: np.ndarray, diameters: np.ndarray, how: str, length:
     return np.zeros(position.shape[0], np.int32)
 
 
-def settle(engine, ratio: float, max_time_s: float, d: float, g: float, chunk: int = 200) -> tuple[bool, float, float]:
+#: the most steps between two speed caps while settling
+SETTLE_CHUNK_STEPS = 200
+
+
+def settle_chunk_steps(d: float, g: float, dt: float) -> int:
+    """Steps between the speed caps: ``SETTLE_CHUNK_STEPS``, fewer where that would last longer
+    than half the time of a fall through one diameter, sqrt(2 d / g) / 2, within which gravity adds
+    at most half the cap sqrt(2 g d)."""
+    return max(1, min(SETTLE_CHUNK_STEPS, int(0.5 * math.sqrt(2.0 * d / g) / dt)))
+
+
+def settle(engine, ratio: float, max_time_s: float, d: float, g: float, chunk: int = SETTLE_CHUNK_STEPS) -> tuple[bool, float, float]:
     """Run until the kinetic energy is below ratio * N m_mean g d (True) or max_time_s passed (False),
     with the particles' speeds capped at sqrt(2 g d) after every ``chunk`` steps (module doc).
     Returns (settled, time taken, the largest particle speed seen [m/s], sampled every ``chunk``

@@ -24,7 +24,8 @@ from drumflow.core.result import RunStopped
 from drumflow.models.dem.contact.damping import linear_contact_time, linear_damping_ratio, rayleigh_time
 from drumflow.models.dem.contact.parameters import normal_code, pack_parameters, rolling_code, tangential_code
 from drumflow.models.dem.engine import Engine, EngineConfig, EngineDiverged
-from drumflow.models.dem.fill import FillError, fill_volume, particle_diameters, place_in_lower_drum, settle, tag_particles
+from drumflow.models.dem.fill import (MAX_POURS, FillError, fill_volume, particle_diameters, random_gas, settle,
+                                     settle_chunk_steps, tag_particles)
 from drumflow.case.dem import DemSettings
 from drumflow.models.dem.monitors import surface_angle_deg
 from drumflow.models.dem.stability import (SAFE_TIME_STEP_FRACTION, instability, linear_time_step_limit,
@@ -108,48 +109,112 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
     return Setup(cfg, dt, t_ref, name, k1)
 
 
-def initial_state(case, s: DemSettings) -> ParticleState:
-    """Sizes and non-overlapping positions in the lower drum (see :mod:`.fill`)."""
-    rng = np.random.default_rng(s.random_seed)
+def charge_diameters(case, s: DemSettings, rng: np.random.Generator) -> np.ndarray:
+    """The diameters of the charge: the settings' particle count or mass, else the case's fill."""
     mat = case.material
     if s.particle_count is not None:
-        diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, count=s.particle_count)
-    elif s.fill_mass_kg is not None:
-        diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng,
+        return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, count=s.particle_count)
+    if s.fill_mass_kg is not None:
+        return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng,
                                   total_volume=s.fill_mass_kg / mat.particle_density_kg_m3)
-    else:
-        vol = fill_volume(case.operation.fill, case.drum.radius_m, case.drum.length_m, mat.packing_fraction)
-        diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, total_volume=vol)
+    vol = fill_volume(case.operation.fill, case.drum.radius_m, case.drum.length_m, mat.packing_fraction)
+    return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, total_volume=vol)
+
+
+def _gas(case, s: DemSettings, diam: np.ndarray, rng: np.random.Generator, obstacles=None):
     lift = s.lifters
-    pos = place_in_lower_drum(diam, case.drum.radius_m, case.drum.length_m, rng,
-                              periodic=case.drum.end_walls == "periodic",
-                              lifters=(lift.count, lift.height_m, lift.thickness_m) if lift.count else None)
-    vel = rng.normal(0.0, 0.01 * math.sqrt(case.operation.gravity_m_s2 * mat.particle_diameter_m), pos.shape)
-    return ParticleState.from_spheres(pos, 0.5 * diam, mat.particle_density_kg_m3, velocity=vel)
+    return random_gas(diam, case.drum.radius_m, case.drum.length_m, rng, periodic=case.drum.end_walls == "periodic",
+                      lifters=(lift.count, lift.height_m, lift.thickness_m) if lift.count else None,
+                      obstacles=obstacles)
+
+
+def _small_speeds(case, rng: np.random.Generator, n: int) -> np.ndarray:
+    return rng.normal(0.0, 0.01 * math.sqrt(case.operation.gravity_m_s2 * case.material.particle_diameter_m), (n, 3))
+
+
+def initial_state(case, s: DemSettings) -> ParticleState:
+    """Sizes and non-overlapping positions in the lower drum, in one pour (see :mod:`.fill`);
+    :class:`FillError` when the drum does not take the charge in one pour."""
+    rng = np.random.default_rng(s.random_seed)
+    diam = charge_diameters(case, s, rng)
+    pos, placed = _gas(case, s, diam, rng)
+    if not placed.all():
+        raise FillError(f"cannot place {diam.size} particles in one pour: the drum took {int(placed.sum())}")
+    return ParticleState.from_spheres(pos, 0.5 * diam, case.material.particle_density_kg_m3,
+                                      velocity=_small_speeds(case, rng, diam.size))
+
+
+def _settle_pour(eng: Engine, case, s: DemSettings, setup: Setup, log) -> tuple[bool, float, float]:
+    try:
+        d, g = case.material.particle_diameter_m, case.operation.gravity_m_s2
+        return settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s, d, g,
+                      chunk=settle_chunk_steps(d, g, setup.time_step_s))
+    except EngineDiverged as exc:
+        reason = f"{exc} while settling the charge: " + _hint(setup)
+        log.info(f"dem: STOPPED: {reason}")
+        raise DemRunError(reason + " (stopped before the first checkpoint)") from None
+
+
+def poured_engine(case, s: DemSettings, setup: Setup, rest: EngineConfig, log) -> tuple[Engine, dict]:
+    """The charge poured and settled with the drum at rest (:mod:`.fill`): a random loose gas, and
+    when the drum does not take the whole charge as a gas (high fills), the gas settled and the rest
+    poured as a new gas into the room above the bed, until all of it is in (at most
+    ``MAX_POURS`` pours). Returns the engine and the filling's figures."""
+    rng = np.random.default_rng(s.random_seed)
+    diam = charge_diameters(case, s, rng)
+    rho = case.material.particle_density_kg_m3
+    pos, inside = _gas(case, s, diam, rng)
+    state = ParticleState.from_spheres(pos[inside], 0.5 * diam[inside], rho,
+                                       velocity=_small_speeds(case, rng, diam.size)[inside])
+    state.ids = np.flatnonzero(inside).astype(np.int64)
+    log.info(f"dem: {diam.size} particles, time step {setup.time_step_s:.3g} s = "
+             f"{setup.time_step_s / setup.reference_time_s:.3f} of the {setup.reference_name} "
+             f"({setup.reference_time_s:.3g} s)")
+    eng = Engine(rest, state)
+    settled, t_settle, fastest = _settle_pour(eng, case, s, setup, log)
+    pours = 1
+    while not inside.all():
+        if pours == MAX_POURS:
+            raise FillError(f"cannot place {diam.size} particles: after {pours} pours the drum holds "
+                            f"{int(inside.sum())}; lower the fill or the particle count, or use a larger drum")
+        st = eng.state
+        missing = np.flatnonzero(~inside)
+        new_pos, new_in = _gas(case, s, diam[missing], rng, obstacles=(st.position, st.radius))
+        if not new_in.any():
+            raise FillError(f"cannot place {diam.size} particles: the settled bed of {int(inside.sum())} leaves no "
+                            "room for more; lower the fill or the particle count, or use a larger drum")
+        added = missing[new_in]
+        log.info(f"dem: filling: pour {pours} settled ({t_settle:.3g} s so far); pouring {added.size} more "
+                 f"({missing.size - added.size} still to come)")
+        new = ParticleState.from_spheres(new_pos[new_in], 0.5 * diam[added], rho,
+                                         velocity=_small_speeds(case, rng, added.size))
+        state = ParticleState.from_spheres(np.vstack([st.position, new.position]),
+                                           np.concatenate([st.radius, new.radius]), rho,
+                                           velocity=np.vstack([st.velocity, new.velocity]),
+                                           angular_velocity=np.vstack([st.angular_velocity, new.angular_velocity]))
+        state.ids = np.concatenate([st.ids, added]).astype(np.int64)
+        inside[added] = True
+        eng = Engine(rest, state)
+        ok, t_pour, fast_pour = _settle_pour(eng, case, s, setup, log)
+        settled, t_settle, fastest = ok, t_settle + t_pour, max(fastest, fast_pour)
+        pours += 1
+    return eng, {"settled": settled, "settle_time_s": t_settle, "fill_largest_impact_speed_m_s": fastest,
+                 "fill_pours": pours}
 
 
 def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     """Fill, settle with the drum at rest, tag, and set the drum turning."""
     setup = build_setup(case, s, log)
-    state = initial_state(case, s)
-    log.info(f"dem: {state.n} particles, time step {setup.time_step_s:.3g} s = "
-             f"{setup.time_step_s / setup.reference_time_s:.3f} of the {setup.reference_name} "
-             f"({setup.reference_time_s:.3g} s)")
     rest = build_setup(case, s, omega=0.0).config
     rest.rocking_amplitude_rad = 0.0
-    eng = Engine(rest, state)
-    try:
-        settled, t_settle, fastest = settle(eng, s.settle_kinetic_energy_ratio, s.settle_max_time_s,
-                                            case.material.particle_diameter_m, case.operation.gravity_m_s2)
-    except EngineDiverged as exc:
-        reason = f"{exc} while settling the charge: " + _hint(setup)
-        log.info(f"dem: STOPPED: {reason}")
-        raise DemRunError(reason + " (stopped before the first checkpoint)") from None
-    if not settled:
+    eng, info = poured_engine(case, s, setup, rest, log)
+    t_settle, fastest = info["settle_time_s"], info["fill_largest_impact_speed_m_s"]
+    if not info["settled"]:
         log.info(f"WARNING: dem: not settled after {t_settle:.3g} s (kinetic energy "
                  f"{eng.kinetic_energy():.3g} J); continuing")
     else:
-        log.info(f"dem: settled in {t_settle:.3g} s of simulated time")
+        log.info(f"dem: settled in {t_settle:.3g} s of simulated time"
+                 + (f" ({info['fill_pours']} pours)" if info["fill_pours"] > 1 else ""))
     fall = math.sqrt(2.0 * case.operation.gravity_m_s2 * 3.0 * case.material.particle_diameter_m)
     log.info(f"dem: filling: largest impact speed {fastest:.3g} m/s (a fall through three diameters: {fall:.3g} m/s)")
     st = eng.state
@@ -163,7 +228,7 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     eng.step = 0
     eng.torque_log = []
     eng._forces(dt_hist=0.0)
-    return eng, setup, {"settled": settled, "settle_time_s": t_settle, "fill_largest_impact_speed_m_s": fastest}
+    return eng, setup, info
 
 
 # ---------------------------------------------------------------------- guard

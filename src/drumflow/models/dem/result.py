@@ -62,6 +62,8 @@ def dem_result(case, model, frames: ParticleFrames, log) -> ModelResult:
                    settle_time_s=float(info.get("settle_time_s", 0.0)))
     if "fill_largest_impact_speed_m_s" in info:
         metrics["fill_largest_impact_speed_m_s"] = float(info["fill_largest_impact_speed_m_s"])
+    if "fill_pours" in info:
+        metrics["fill_pours"] = int(info["fill_pours"])
     fields = xr.Dataset(
         {"drum_torque": ("time", tl[:, 1], {"units": "N m", "long_name":
                                              "torque about +z exerted by the charge on the drum (chunk mean)"}),
