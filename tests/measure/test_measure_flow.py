@@ -117,3 +117,5 @@ def test_zone_fractions_of_a_rolling_bed():
     share = np.trapezoid(chord_len * sel, y) / (fill * math.pi * R * R)
     assert z["sliding_layer"] == pytest.approx(share, abs=0.06)
     assert z["quasi_solid"] > 0.55
+    # a rolling bed has no detached material: no non-free fall (zone II)
+    assert z["free_fall"] < 0.005

@@ -68,6 +68,8 @@ def test_measure_command_writes_the_result_folder(tmp_path):
             "surface_velocity_max_m_s", "zone_mass_fractions", "simulated_time_s", "wall_time_s"}
     assert spec <= set(metrics) and metrics["source_kind"] == "lammps_dump"
     assert set(metrics["zone_mass_fractions"]) == {"quasi_solid", "free_fall", "sliding_layer"}
+    # the drum rolls: nothing is detached from the bed, so there is no non-free fall (zone II)
+    assert metrics["regime"] == "rolling" and metrics["zone_mass_fractions"]["free_fall"] < 0.005
     assert metrics["simulated_time_s"] == pytest.approx(0.2)
     assert {p.stem for p in (out / "figures").iterdir()} >= {"surface", "velocity", "profile", "zones"}
     import xarray as xr

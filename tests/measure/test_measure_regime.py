@@ -47,6 +47,11 @@ def test_detached_grains_are_cataracting():
     assert m.metrics["regime_evidence"]["detached_fraction"] > 0.02
     plain = analyse_particles(base, GEOM)
     assert plain.metrics["regime"] == "rolling" and plain.metrics["regime_evidence"]["detached_fraction"] < 0.005
+    # the grains in flight are zone II (non-free fall): about their 5 % of the mass (the coarse
+    # graining spreads a few of them below 3 d, a few of the bed's fringe lie above), the rolling
+    # bed alone has none
+    assert m.metrics["zone_mass_fractions"]["free_fall"] == pytest.approx(0.05 / 1.05, abs=0.01)
+    assert plain.metrics["zone_mass_fractions"]["free_fall"] < 0.005
 
 
 def test_bed_not_turning_is_slipping():

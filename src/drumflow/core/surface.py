@@ -113,6 +113,10 @@ class ChordFit:
         """Signed distance of the drum axis above the line (positive: axis above the surface)."""
         return -self.intercept / math.hypot(1.0, self.slope)
 
+    def height_above(self, x, y):
+        """Signed distance [m] of the points (x, y) above the line (negative: below, in the bed)."""
+        return (np.asarray(y) - (self.intercept + self.slope * np.asarray(x))) / math.hypot(1.0, self.slope)
+
     def chord_coordinate(self, x: np.ndarray) -> np.ndarray:
         """s [m] along the chord from its midpoint, for a point of the line at abscissa x."""
         return (x - self.mid[0]) * math.hypot(1.0, self.slope)

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drumflow.measure.surface import S_SHAPE_THRESHOLD_DEG
+from drumflow.measure.surface import DETACHED_HEIGHT_DIAMETERS, S_SHAPE_THRESHOLD_DEG
 
 
 @dataclass(frozen=True)
@@ -55,13 +55,9 @@ def _detached_fraction(meas) -> float:
     if meas.surface is None or meas.frames is None:
         return 0.0
     ch = meas.surface.chord
-    d = meas.fields.particle_diameter_m
-    fr = []
-    for f in meas.frames.frames:
-        x, y = f.position[:, 0], f.position[:, 1]
-        height = (y - (ch.intercept + ch.slope * x)) / math.hypot(1.0, ch.slope)
-        fr.append(float(np.mean(height > 3 * d)))
-    return float(np.mean(fr))
+    above = DETACHED_HEIGHT_DIAMETERS * meas.fields.particle_diameter_m
+    return float(np.mean([np.mean(ch.height_above(f.position[:, 0], f.position[:, 1]) > above)
+                          for f in meas.frames.frames]))
 
 
 def frame_surface_velocity(meas) -> np.ndarray:

@@ -39,6 +39,9 @@ from drumflow.core.surface import ChordFit, fit_chord, max_local_angle, s_shape_
 
 #: an S-index above this marks an S-shaped (cascading) surface [deg]
 S_SHAPE_THRESHOLD_DEG = 5.0
+#: grains (cells) more than this many particle diameters above the fitted free surface are
+#: detached from the bed: the regime's cataracting test and zone II of :mod:`.zones`
+DETACHED_HEIGHT_DIAMETERS = 3.0
 
 
 def surface_heights(phi: np.ndarray, centers: np.ndarray, level: float) -> np.ndarray:

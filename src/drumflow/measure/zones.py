@@ -5,14 +5,19 @@ Cell classification of the coarse-grained time-averaged fields (cells holding ma
 
 * III sliding layer: cells between the free surface and the zero-velocity interface, i.e. cells
   where the lab-frame velocity component along the surface is downhill (u . t > 0) and that do not
-  move with the drum (the test of zone I below fails) -- the active layer of 001/004;
-* I quasi-solid body: the remaining cells whose velocity matches the drum's solid-body rotation,
-  |u - omega x r| <= 0.25 |omega| r (000: "without a relative displacement of the fill's elements
-  and sliding along the surface of the chamber");
-* II non-free fall: all remaining material -- grains that have left the solid-body motion but do not
-  yet flow down the surface (the shoulder where the bed detaches and falls, the airborne grains).
+  move with the drum (|u - omega x r| > 0.25 |omega| r) -- the active layer of 001/004 -- and that
+  are not detached (below);
+* II non-free fall: material that has left the bed -- grains detached from it and falling (000's
+  region between the shoulder where the stream leaves the wall and where it lands, AC): cells not
+  moving with the drum whose centre lies more than 3 particle diameters above the fitted free
+  surface (the regime's definition of detached grains, :mod:`.regime`). A rolling bed has none;
+* I quasi-solid body: the rest of the bed, carried up with the drum below the zero-velocity
+  interface (000: "without a relative displacement of the fill's elements and sliding along the
+  surface of the chamber"), including its slow transition to the layer, where it moves up more
+  slowly than the drum.
 
-Mass fractions weight each cell by its solid fraction (one material density).
+The zones are defined by the motion and the fitted surface alone (kinematically), the same way in
+every regime. Mass fractions weight each cell by its solid fraction (one material density).
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import numpy as np
 from scipy import ndimage
 
 from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION
+from drumflow.measure.surface import DETACHED_HEIGHT_DIAMETERS
 
 SOLID_BODY_TOLERANCE = 0.25
 ZONE_CODES = {"quasi_solid": 1, "free_fall": 2, "sliding_layer": 3}
@@ -35,21 +41,21 @@ class ZoneResult:
     mass_fractions: dict
 
 
-def classify_zones(phi, ux, uy, X, Y, omega, downhill, tolerance=SOLID_BODY_TOLERANCE) -> np.ndarray:
-    """Zone code per cell (module docstring)."""
+def classify_zones(phi, ux, uy, X, Y, omega, chord, particle_diameter_m: float,
+                   tolerance=SOLID_BODY_TOLERANCE) -> np.ndarray:
+    """Zone code per cell (module docstring); ``chord`` the fitted free surface
+    (:class:`drumflow.core.surface.ChordFit`)."""
     has = phi >= EMPTY_SOLID_FRACTION
     ux0, uy0 = np.nan_to_num(ux), np.nan_to_num(uy)
+    downhill = chord.downhill
     ut = ux0 * downhill[0] + uy0 * downhill[1]
-    sbx, sby = -omega * Y, omega * X
-    dev = np.hypot(ux0 - sbx, uy0 - sby)
-    r = np.hypot(X, Y)
+    dev = np.hypot(ux0 + omega * Y, uy0 - omega * X)
+    moves_with_drum = dev <= tolerance * abs(omega) * np.maximum(np.hypot(X, Y), 1e-12)
+    detached = has & ~moves_with_drum & (chord.height_above(X, Y) > DETACHED_HEIGHT_DIAMETERS * particle_diameter_m)
     codes = np.zeros(phi.shape, np.int8)
-    moves_with_drum = dev <= tolerance * abs(omega) * np.maximum(r, 1e-12)
-    layer = has & (ut > 0) & ~moves_with_drum
-    solid = has & ~layer & moves_with_drum
-    codes[has] = 2
-    codes[solid] = 1
-    codes[layer] = 3
+    codes[has] = 1
+    codes[detached] = 2
+    codes[has & ~detached & ~moves_with_drum & (ut > 0)] = 3
     return codes
 
 
@@ -61,7 +67,7 @@ def measure_zones(meas) -> ZoneResult | None:
     c = f.grid.centers
     X, Y = np.meshgrid(c, c, indexing="ij")
     codes = classify_zones(f.solid_fraction, f.velocity[0], f.velocity[1], X, Y, meas.omega_rad_s,
-                           meas.surface.chord.downhill)
+                           meas.surface.chord, f.particle_diameter_m)
     phi = np.where(codes > 0, f.solid_fraction, 0.0)
     total = phi.sum()
     fr = {name: float(phi[codes == k].sum() / total) if total > 0 else 0.0 for name, k in ZONE_CODES.items()}

@@ -11,12 +11,16 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
+from matplotlib.colors import ListedColormap
+from matplotlib.patches import Patch
 
 from drumflow.core.files import write_json, write_netcdf
 from drumflow.measure.image import ImageMeasurement
 from drumflow.measure.mixing import linear_density
 from drumflow.measure.result import Measurement
+from drumflow.measure.zones import ZONE_CODES
 from drumflow.report.figures import new_figure, save_figure
+from drumflow.report.pattern_figure import ZONE_STYLE
 
 
 def write_measurement(result: Measurement | ImageMeasurement, out, figures: bool = True, dpi: int = 120) -> dict:
@@ -178,10 +182,14 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
     if z is not None:
         fig = new_figure(6, 6)
         ax = fig.add_subplot()
-        ax.pcolormesh(c, c, np.where(z.codes > 0, z.codes, np.nan).T, shading="auto", cmap="Set2", vmin=1, vmax=3)
+        names = sorted(ZONE_CODES, key=ZONE_CODES.get)  # in code order 1, 2, 3
+        cmap = ListedColormap([ZONE_STYLE[n][0] for n in names])
+        ax.pcolormesh(c, c, np.where(z.codes > 0, z.codes, np.nan).T, shading="auto", cmap=cmap, vmin=0.5, vmax=3.5)
         _circle(ax, R)
         fr_ = z.mass_fractions
-        ax.set_title(f"zones: I {fr_['quasi_solid']:.2f}, II {fr_['free_fall']:.2f}, III {fr_['sliding_layer']:.2f}")
+        ax.legend(handles=[Patch(color=ZONE_STYLE[n][0], label=f"{ZONE_STYLE[n][1]}: {fr_[n]:.2f}") for n in names],
+                  fontsize=7, loc="upper right", title="zone: mass fraction", title_fontsize=7)
+        ax.set_title("zones of 000 measured from the flow")
         pattern = meas.extra.get("pattern_overlay")
         if pattern is not None:
             pattern(ax)
