@@ -128,6 +128,12 @@ class ContinuumNumerics(BaseModel):
         description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) in the mu(I) and frictional "
         "viscosities [1/s] (validation/continuum_regularisation: the angle stops changing as it falls)",
     )
+    shear_rate_cap_factor: float = Field(
+        10.0, ge=0, le=1e4,
+        description="the closures see min(gamma_dot, factor sqrt(g/d)) (700 1/s for 2 mm beads; 0: no cap); a guard "
+        "against Green-Gauss gradients in sliver cut cells, counted per run in metrics.json guard_counts "
+        "(docs/models/continuum.md, Numerical safeguards)",
+    )
     end_wall_slip_reg_m_s: float = Field(
         1e-4, gt=0, le=0.1,
         description="u_reg of the end-wall friction's u'/sqrt(|u'|^2 + u_reg^2) [m/s] (docs/models/continuum-walls.md: "

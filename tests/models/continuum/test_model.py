@@ -349,3 +349,18 @@ def test_a_result_folder_is_measured_with_its_own_case(full_run):
     assert m["source_kind"] == "continuum"
     assert m["omega_rad_s"] == pytest.approx(10.0 * 2 * math.pi / 60)
     assert m["n_frames"] == 5 and math.isfinite(m["angle_of_repose_deg"])
+
+
+def test_the_guards_that_alter_the_state_are_counted(full_run, tmp_path):
+    """metrics.json counts each guard over the run and over the averaged part (a part of the run);
+    the shear-rate cap is a setting: a cap of 1e-3 sqrt(g/d) (0.07 1/s) holds the shear rates of
+    the flowing bed, more than ten times as many cells as the default cap (700 1/s)."""
+    m = json.loads((full_run.directory / "metrics.json").read_text())
+    names = {"shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells"}
+    assert set(m["guard_counts"]) == names == set(m["guard_counts_averaged"])
+    for name in names:
+        assert 0 <= m["guard_counts_averaged"][name] <= m["guard_counts"][name]
+    assert m["guard_counts"]["bounded_flux_steps"] <= m["steps"]
+    low = api.run(_case(tmp_path, "low_cap", numerics={"shear_rate_cap_factor": 1e-3}))
+    m_low = json.loads((low.directory / "metrics.json").read_text())
+    assert m_low["guard_counts"]["shear_rate_capped_cells"] > 10 * max(m["guard_counts"]["shear_rate_capped_cells"], 1)

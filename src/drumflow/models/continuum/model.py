@@ -47,6 +47,7 @@ import numpy as np
 from drumflow.case.continuum import ContinuumSettings
 from drumflow.core.surface import column_crossings, mid_chord_line
 from drumflow.models.continuum.setup import ContinuumRunError, Setup, build_solver
+from drumflow.models.continuum.solver import GUARDS
 
 #: solid fraction below which a cell counts as empty for the guard's speed check
 GUARD_PHI_MIN = 0.01
@@ -276,7 +277,7 @@ class ContinuumModel:
         self.records = {"mass0": solver.state.solid_volume(grid), "phi_bulk": phi_bulk, "fill_realised": fill_real,
                         "surface_height_m": y_s, "n_out": 0, "times": [], "angles": [], "energies": [],
                         "steady_from_s": None, "steady_detected_s": None, "wall_s": 0.0, "dt_sum": 0.0,
-                        "run_steps": 0}
+                        "run_steps": 0, "guards": dict.fromkeys(GUARDS, 0), "guards_at_outputs": []}
         return self.records
 
     def resume(self, arrays: dict, records: dict, source: str) -> dict:
@@ -311,6 +312,9 @@ class ContinuumModel:
         self._last_dt = used
         self.records["dt_sum"] += used
         self.records["run_steps"] += 1
+        totals = self.records.setdefault("guards", dict.fromkeys(GUARDS, 0))
+        for name, count in solver.take_guard_counts().items():
+            totals[name] = totals.get(name, 0) + count
 
     def check(self) -> str | None:
         return guard(self.setup, self._last_dt, float(self.records["mass0"]))
@@ -331,9 +335,12 @@ class ContinuumModel:
         return checkpoint_arrays(self.solver.state)
 
     def snapshot(self) -> tuple[float, dict[str, np.ndarray]]:
-        """(time, the output variables now)."""
+        """(time, the output variables now); the guards' counts so far are recorded with the time."""
         self.solver.refresh()
-        return float(self.solver.state.time), snapshot_arrays(self.solver)
+        t = float(self.solver.state.time)
+        self.records.setdefault("guards_at_outputs", []).append(
+            [t, dict(self.records.get("guards", dict.fromkeys(GUARDS, 0)))])
+        return t, snapshot_arrays(self.solver)
 
     def monitors(self) -> dict[str, float]:
         """What the steady-state test watches: the mid-chord surface angle [deg] and the solids' kinetic

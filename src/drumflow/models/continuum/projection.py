@@ -132,6 +132,7 @@ def project(solver, dt: float, f: FaceForces, star):
 
     # phantom solids (phi < phi_res, no mass to speak of) move with the fluid
     ph = act & (f.phi < o.phi_res)
+    solver.guard_counts["phantom_reset_cells"] += int(np.count_nonzero(ph & (f.phi > 0.0)))
     if ph.any():
         s.us[ph] = s.uf[ph]
         s.vs[ph] = s.vf[ph]

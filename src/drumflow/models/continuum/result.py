@@ -18,6 +18,7 @@ import numpy as np
 from drumflow.core import numbers
 from drumflow.core.result import FigureRequest, ModelResult
 from drumflow.models.continuum.model import GUARD_PHI_MIN, VARIABLES, surface_line
+from drumflow.models.continuum.solver import GUARDS
 
 def _profile(x, y, u, v, phi, angle_deg, intercept, R, threshold, n=200):
     """Depth below the surface [m], velocity along the surface [m/s] and phi on the line through the
@@ -84,6 +85,17 @@ def _measurable(stacks: dict[str, np.ndarray], sel: np.ndarray, times: np.ndarra
     return xr.Dataset(mvars, coords={"time": times[sel], "x": x, "y": y})
 
 
+def guard_counts(records: dict, averaged_from_s: float) -> dict:
+    """``guard_counts`` (the whole run) and ``guard_counts_averaged`` (from ``averaged_from_s``,
+    the first output at or after it, to the end) of the guards that alter the state
+    (:data:`.solver.GUARDS`)."""
+    totals = {name: int(records.get("guards", {}).get(name, 0)) for name in GUARDS}
+    outputs = records.get("guards_at_outputs", [])
+    start = next((counts for t, counts in outputs if t >= averaged_from_s - 1e-12), None)
+    window = {name: totals[name] - int(start.get(name, 0)) if start is not None else 0 for name in GUARDS}
+    return {"guard_counts": totals, "guard_counts_averaged": window}
+
+
 def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndarray]], log) -> ModelResult:
     """The :class:`ModelResult` of a finished run of ``model`` (a :class:`ContinuumModel`);
     ``snapshots`` its (times, name -> (T, ny, nx))."""
@@ -141,6 +153,7 @@ def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndar
         "stopped_at_steady": bool(s.stop_at_steady and meta["steady_detected_s"] is not None
                                   and sim < s.duration_s - 1e-9),
     }
+    metrics.update(guard_counts(meta, avg_from))
     if steady_from is not None:
         metrics["steady_from_s"] = float(steady_from)
         metrics["steady_detected_at_s"] = float(meta["steady_detected_s"])

@@ -70,6 +70,7 @@ def solver_options(s: ContinuumSettings, case) -> SolverOptions:
         pressure_rate_relaxation_time=shear_pressure_relaxation_time(s, case),
         implicit_pressure_iterations=numerical_setting(s, "implicit_pressure_iterations"),
         dt_max=numerical_setting(s, "max_time_step_s"),
+        shear_rate_cap_factor=n.shear_rate_cap_factor,
     )
 
 

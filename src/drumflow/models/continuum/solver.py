@@ -119,6 +119,15 @@ class SolverOptions:
     pressure_rate_relaxation_time: float = 0.0  # [s] a rate-dependent p_s reads the shear rate relaxed over this (0: as is)
 
 
+#: the guards that alter the state, counted per run (``take_guard_counts``): cell evaluations of the
+#: shear rate held at the cap (:meth:`ContinuumSolver._shear_rate`), solid-fraction advection steps
+#: whose fluxes were scaled to keep ``0 <= phi <= phi_max`` (:func:`.operators.bounded_update`),
+#: wall cells whose solid velocity into the wall was removed
+#: (:meth:`ContinuumSolver._stop_solids_at_the_wall`), and cells holding solids below ``phi_res``
+#: whose velocity was set to the fluid's (phantoms, :func:`.projection.project`)
+GUARDS = ("shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells")
+
+
 class ContinuumSolver:
     """Two-phase solver on ``grid`` with a :class:`.closures.registry.ClosureSet` ``closures``.
 
@@ -220,6 +229,7 @@ class ContinuumSolver:
         self.set_hydrostatic_fluid_pressure()
         self.last_dt = 0.0
         self.last_limiter = 1.0
+        self.guard_counts = dict.fromkeys(GUARDS, 0)
         self._stiffness_cache = None
         self._raw_pressure = None
 
@@ -366,7 +376,9 @@ class ContinuumSolver:
         if self.opt.shear_rate_cap_factor > 0:
             # granular shear rates scale with sqrt(g/d); a Green-Gauss gradient in a sliver cut cell
             # can be orders above (velocities of a nearly empty neighbour over a tiny volume)
-            gam = np.minimum(gam, self.shear_rate_cap)
+            capped = gam > self.shear_rate_cap
+            self.guard_counts["shear_rate_capped_cells"] += int(np.count_nonzero(capped))
+            gam = np.where(capped, self.shear_rate_cap, gam)
         return gam
 
     def _stress(self, phi, gamma, gamma_p=None):
@@ -563,6 +575,7 @@ class ContinuumSolver:
         # --- solid fraction -----------------------------------------------------------------------
         phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, g.h, dt, g.volume, g.group,
                                                self.phi_max, o.limited)
+        self.guard_counts["bounded_flux_steps"] += int(self.last_limiter < 1.0)
         if o.implicit_solid_pressure:
             phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpx, cpy, forces.phx, forces.phy,
                                                          forces.pfx, forces.pfy)
@@ -594,8 +607,14 @@ class ContinuumSolver:
             return
         nx_, ny_ = self._wall_normal
         vn = np.maximum(s.us[k] * nx_ + s.vs[k] * ny_, 0.0)
+        self.guard_counts["wall_normal_removed_cells"] += int(np.count_nonzero(vn))
         s.us[k] -= vn * nx_
         s.vs[k] -= vn * ny_
+
+    def take_guard_counts(self) -> dict[str, int]:
+        """The guards' counts since the last call (:data:`GUARDS`), and zero them."""
+        counts, self.guard_counts = self.guard_counts, dict.fromkeys(GUARDS, 0)
+        return counts
 
     def _implicit_pressure_correction(self, phi, phi_adv, dt, cpx, cpy, phx, phy, pfx, pfy):
         """The implicit solid pressure on ``phi_adv``
