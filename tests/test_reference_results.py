@@ -1,4 +1,5 @@
-"""The physics of the reference cases is unchanged by refactors: each case of
+"""The physics of the reference cases is unchanged by refactors: the default case's angle and
+flowing depth stay within their hand-written pins, and each case of
 ``tests/reference/reference_cases.py`` run now equals what ``make_reference.py`` recorded (metrics to
 1e-9 relative, the analytic pattern to 1e-12, the DEM drum's final particle arrays bit for bit with
 one thread and a fixed seed)."""
@@ -20,6 +21,13 @@ from reference_cases import assert_metrics_equal, comparable_metrics, run_refere
 DATA = HERE / "data" / "reference"
 
 
+#: physics pins, written by hand and never re-recorded: the default case (continuum, mu(I), glass in
+#: 001's 75 mm drum at 10 rpm, l/R = 1/15, deterministic) rolls at 32.91 deg with a flowing depth of
+#: 14.4 mm (001 Table I: 33.7 deg for glass at 10 rpm). A change that moves them further than the
+#: tolerance is a change of the physics and says so where it changes these numbers.
+PHYSICS_PINS = {"default_continuum": {"angle_of_repose_deg": (32.91, 0.3), "flowing_depth_m": (0.0144, 0.001)}}
+
+
 def _expected(name):
     return json.loads((DATA / f"{name}.json").read_text())
 
@@ -28,6 +36,8 @@ def _expected(name):
                                         ("analytic_default", 1e-12)])
 def test_reference_case_metrics_are_unchanged(name, rtol, tmp_path):
     metrics, _ = run_reference(name, tmp_path)
+    for key, (value, tolerance) in PHYSICS_PINS.get(name, {}).items():
+        assert abs(metrics[key] - value) <= tolerance, f"{name}: {key} = {metrics[key]} (pinned {value} +- {tolerance})"
     assert_metrics_equal(comparable_metrics(metrics), _expected(name), rtol)
 
 
