@@ -169,9 +169,13 @@ def analyse_fields_measurement(ds, geometry: DrumGeometry, case=None,
         m["kinematic_balance"] = {"flux_down_m2_s": lay.flux_down_m2_s, "flux_up_m2_s": lay.flux_up_m2_s,
                                   "omega_L2_over_2_m2_s": lay.flux_expected_m2_s}
     meas = Measurement(None, f, phi_b, omega, "given", surf, lay, m)
+    phi_var = _var(ds, "phi")
+    if "time" in phi_var.dims and "time" in ds.coords:
+        meas.extra["times"] = np.asarray(ds["time"].values, float)
     z = measure_zones(meas)
     if z is not None:
         m["zone_mass_fractions"] = z.mass_fractions
+        meas.extra["zones"] = z
     reg = detect_regime(meas)
     m["regime"], m["regime_evidence"] = reg.regime, reg.evidence
     if "solid_fraction_a" in ds and "solid_fraction_b" in ds:

@@ -6,14 +6,23 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from matplotlib.patches import Circle
 
 from drumflow.report.figures import new_figure, save_figure
 
+
 def draw_field(path, dpi, field, label, cmap, *, x, y, phi, upar, R, threshold, angle, avg_from):
+    """A time-mean field, one colour a cell, clipped to the drum wall so that the cut cells draw the
+    drum's shape; the colour scale ends at the 99.5th percentile of the field (a sliver cut cell
+    can lie far above the rest; the colour bar's arrow marks it)."""
     fig = new_figure(6.0, 5.2)
     ax = fig.add_subplot(1, 1, 1)
-    mesh = ax.pcolormesh(1e3 * x, 1e3 * y, field, cmap=cmap, shading="nearest")
-    fig.colorbar(mesh, ax=ax, label=label)
+    finite = np.asarray(field, float)[np.isfinite(field)]
+    top = float(np.percentile(finite, 99.5)) if finite.size else 1.0
+    mesh = ax.pcolormesh(1e3 * x, 1e3 * y, field, cmap=cmap, shading="nearest", vmin=min(0.0, float(finite.min(initial=0.0))),
+                         vmax=top if top > 0 else None)
+    mesh.set_clip_path(Circle((0.0, 0.0), 1e3 * R, transform=ax.transData))
+    fig.colorbar(mesh, ax=ax, label=label, extend="max" if finite.size and finite.max() > top else "neither")
     X, Y = np.meshgrid(1e3 * x, 1e3 * y)
     ph = np.ma.masked_invalid(phi)
     if ph.max() > threshold > ph.min():

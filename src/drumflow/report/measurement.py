@@ -25,8 +25,9 @@ from drumflow.report.pattern_figure import ZONE_STYLE
 
 def write_measurement(result: Measurement | ImageMeasurement, out, figures: bool = True, dpi: int = 120) -> dict:
     """Write a measurement's result folder ``out`` and return its metrics (with ``figures``, the
-    stems drawn): particles give metrics.json, fields.nc and figures/; images metrics.json and
-    figures/image_surface.png; continuum fields (no particle frames) metrics.json."""
+    stems drawn): particles and continuum fields give metrics.json, fields.nc (with the profile
+    through the centre normal to the surface) and figures/; images metrics.json and
+    figures/image_surface.png."""
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     metrics = result.metrics
@@ -34,7 +35,7 @@ def write_measurement(result: Measurement | ImageMeasurement, out, figures: bool
         if figures:
             draw_image_surface(result, out / "figures" / "image_surface.png", dpi)
             metrics["figures"] = ["image_surface"]
-    elif result.frames is not None:
+    else:
         write_netcdf(out / "fields.nc", fields_dataset(result))
         if figures:
             metrics["figures"] = write_figures(result, out / "figures", dpi)
@@ -76,7 +77,11 @@ def fields_dataset(meas) -> xr.Dataset:
     if z is not None:
         ds["zone"] = (("x", "y"), z.codes.astype(np.int8),
                       {"long_name": "zone: 0 empty, 1 quasi-solid, 2 non-free fall, 3 sliding layer (000)"})
-    ds["time"] = ("time", meas.frames.times, {"units": "s" if meas.metrics.get("time_unit") == "s" else "1"})
+    if meas.frames is not None:
+        ds["time"] = ("time", meas.frames.times, {"units": "s" if meas.metrics.get("time_unit") == "s" else "1"})
+    else:  # continuum fields: the dataset's own times, or the frame index
+        times = meas.extra.get("times", np.arange(f.frame_solid_fraction.shape[0], dtype=float))
+        ds["time"] = ("time", np.asarray(times, float), {"units": "s" if "times" in meas.extra else "1"})
     if meas.surface is not None:
         s = meas.surface
         ds["surface_height"] = ("x", s.heights, {"units": "m", "long_name": "free-surface height (half-bulk solid fraction)"})
@@ -101,9 +106,11 @@ def fields_dataset(meas) -> xr.Dataset:
                                    "initial_interface_z_m": mix.interface_z})
         ds = ds.assign_coords(z_from_interface=("z", mix.axial_z - mix.interface_z,
                                                 {"units": "m", "long_name": "axial distance from the initial interface"}))
-    zl, rho = linear_density(meas.frames)
-    ds = ds.assign_coords(z_rho=("z_rho", zl, {"units": "m"}))
-    ds["linear_density"] = (("time", "z_rho"), rho, {"units": "1", "long_name": "rho_L, particles per unit length / mean (003 Fig. 8)"})
+    if meas.frames is not None:
+        zl, rho = linear_density(meas.frames)
+        ds = ds.assign_coords(z_rho=("z_rho", zl, {"units": "m"}))
+        ds["linear_density"] = (("time", "z_rho"), rho,
+                                {"units": "1", "long_name": "rho_L, particles per unit length / mean (003 Fig. 8)"})
     ds.attrs.update({"title": "drumflow measure: coarse-grained cross-section fields", "Conventions": "CF-1.8",
                      "kernel": f"cell {f.grid.cell_m:g} m binning + Gaussian sigma {f.kernel_width_m:g} m",
                      "source_kind": meas.metrics.get("source_kind", "")})
@@ -123,16 +130,22 @@ def _circle(ax, R):
 def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
     """Write the figures; return their stems."""
     directory = Path(directory)
-    R = meas.frames.geometry.radius_m
     f = meas.fields
+    R = f.grid.radius_m
     c = f.grid.centers
+    X, Y = np.meshgrid(c, c, indexing="ij")
+    inside = np.hypot(X, Y) <= R  # nothing is drawn outside the drum wall
     written = []
-    fr = meas.frames.frames[-1]
-    # surface and fitted angle over the particles
+    # surface and fitted angle over the particles (continuum fields: over the solid fraction)
     fig = new_figure(6, 6)
     ax = fig.add_subplot()
-    step = max(1, fr.n // 20000)
-    ax.scatter(fr.position[::step, 0], fr.position[::step, 1], s=0.5, c="0.6", rasterized=True)
+    if meas.frames is not None:
+        fr = meas.frames.frames[-1]
+        step = max(1, fr.n // 20000)
+        ax.scatter(fr.position[::step, 0], fr.position[::step, 1], s=0.5, c="0.6", rasterized=True)
+    else:
+        phi = np.where(inside & (f.solid_fraction > 0), f.solid_fraction, np.nan)
+        ax.pcolormesh(c, c, phi.T, shading="gouraud", cmap="Greys", vmin=0.0, vmax=1.2 * float(np.nanmax(phi)))
     _circle(ax, R)
     if meas.surface is not None:
         s = meas.surface
@@ -150,8 +163,8 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
     # velocity field
     fig = new_figure(6.5, 6)
     ax = fig.add_subplot()
-    speed = np.hypot(f.velocity[0], f.velocity[1])
-    im = ax.pcolormesh(c, c, speed.T, shading="auto", cmap="viridis")
+    speed = np.where(inside, np.hypot(f.velocity[0], f.velocity[1]), np.nan)
+    im = ax.pcolormesh(c, c, speed.T, shading="gouraud" if meas.frames is None else "auto", cmap="viridis")
     fig.colorbar(im, ax=ax, label="|u| [m/s]")
     k = max(1, len(c) // 30)
     X, Y = np.meshgrid(c[::k], c[::k], indexing="ij")
@@ -215,6 +228,8 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
         ax.legend(fontsize=7)
         save_figure(fig, directory / "mixing.png", dpi)
         written.append("mixing")
+    if meas.frames is None:
+        return written
     zl, rho = linear_density(meas.frames)
     fig = new_figure(5, 3.5)
     ax = fig.add_subplot()

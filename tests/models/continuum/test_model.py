@@ -342,13 +342,23 @@ def test_merged_wall_slivers_are_not_packed_at_20_rpm():
     assert phi_max > 0.6 and speed > 0.3, (phi_max, speed)
 
 
-def test_a_result_folder_is_measured_with_its_own_case(full_run):
+def test_a_result_folder_is_measured_with_its_own_case(full_run, tmp_path):
     """``drumflow measure RESULT_FOLDER`` needs no --case: the folder's case.toml gives the drum
-    (without it, continuum fields are refused for want of a drum)."""
-    m = api.measure(full_run.directory)
+    (without it, continuum fields are refused for want of a drum); the measurement writes fields.nc
+    with the profile through the centre normal to the surface, and figures, as for particles."""
+    import xarray as xr
+
+    m = api.measure(full_run.directory, out=tmp_path / "measured")
     assert m["source_kind"] == "continuum"
     assert m["omega_rad_s"] == pytest.approx(10.0 * 2 * math.pi / 60)
     assert m["n_frames"] == 5 and math.isfinite(m["angle_of_repose_deg"])
+    with xr.open_dataset(tmp_path / "measured" / "fields.nc") as ds:
+        for name in ("profile_velocity_along_surface", "profile_solid_fraction", "profile_granular_temperature",
+                     "solid_fraction", "zone"):
+            assert name in ds, name
+        np.testing.assert_allclose(ds["time"].values, [0.0, 0.05, 0.1, 0.15, 0.2], atol=1e-12)
+        assert ds["time"].attrs["units"] == "s"
+    assert {p.stem for p in (tmp_path / "measured" / "figures").iterdir()} >= {"surface", "velocity", "profile", "zones"}
 
 
 def test_the_guards_that_alter_the_state_are_counted(full_run, tmp_path):
