@@ -60,6 +60,18 @@ def test_vtk_copy_gives_identical_results(tmp_path, frames, kind):
         assert a[key] == b[key], key
 
 
+def test_the_analytic_pattern_is_built_from_the_rolling_drum_and_matches_its_zones(frames):
+    """000's pattern from the inputs measured on the rolling LIGGGHTS drum (internal friction = its
+    measured angle, 31.8 deg, grain density assumed): it builds, and its sliding layer holds the
+    measured layer's share of the bed within 0.05 (0.325 against 0.354), with no non-free fall."""
+    m = measure(frames, GEOM)
+    assert "pattern_note" not in m
+    assert any("angle of repose" in a for a in m["pattern_inputs"]["assumed"])
+    pat, meas = m["pattern_zone_mass_fractions"], m["zone_mass_fractions"]
+    assert pat["sliding_layer"] == pytest.approx(meas["sliding_layer"], abs=0.05)
+    assert pat["free_fall"] < 0.01 and meas["free_fall"] < 0.005
+
+
 def test_measure_command_writes_the_result_folder(tmp_path):
     out = tmp_path / "res"
     m = measure_command(str(DUMP), None, 0.04, "z", None, 20.0, out, 0.02, 2e-5)

@@ -109,7 +109,6 @@ def test_inputs_of_the_analytic_pattern_are_measured():
     for sc in inputs["sections"]:
         assert sc["thickness_m"] == pytest.approx(zeta_b, abs=D)
         assert sc["angle_deg"] == pytest.approx(angle, abs=3.0)
-    if "pattern_zone_mass_fractions" in m:  # the analytic model accepted them
-        assert sum(m["pattern_zone_mass_fractions"].values()) == pytest.approx(1.0, abs=1e-6)
-    else:
-        assert "pattern_note" in m
+    # the analytic model builds its pattern from them (internal friction = the measured angle)
+    assert "pattern_note" not in m
+    assert sum(m["pattern_zone_mass_fractions"].values()) == pytest.approx(1.0, abs=1e-6)

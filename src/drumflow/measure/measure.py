@@ -137,8 +137,6 @@ def _slumping(meas: Measurement, m: dict, seconds: bool) -> None:
         m["slumping_period_s" if seconds else "slumping_period"] = period
 
 
-#: 000's internal friction angle "about 33 deg", used for the pattern when no case gives one
-DEFAULT_INTERNAL_FRICTION_DEG = 33.0
 #: grain density assumed for the pattern's specific weight when no case gives one [kg/m3]
 DEFAULT_GRAIN_DENSITY = 2500.0
 
@@ -147,7 +145,10 @@ def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
     """Hand the measured inputs of 000 (alpha_l and the layer sections R03, h, alpha3) to the
     analytic three-zone model and keep its pattern for the zones figure; the measured inputs go to
     ``metrics["pattern_inputs"]``, the analytic zone fractions to ``pattern_zone_mass_fractions``.
-    Without a case, gamma = phi_b * 2500 kg/m3 * g and phi = 33 deg (000) are assumed (said so)."""
+    Without a case, gamma = phi_b * 2500 kg/m3 * g is assumed and the internal friction angle is
+    the bed's measured angle of repose (a cohesionless bed's surface stands at its angle of internal
+    friction; 000's "about 33 deg" lies above the 31.8 deg of the rolling LIGGGHTS drum, whose
+    alpha1 = 32.1 deg eqs 6-9 then refuse); both are said in ``pattern_inputs["assumed"]``."""
     m = meas.metrics
     alpha_l, sections = zones.pattern_inputs(meas, codes)
     inputs = {"lifting_angle_deg": math.degrees(alpha_l),
@@ -161,8 +162,9 @@ def _analytic_pattern(meas: Measurement, codes, case=None) -> None:
     else:
         g = STANDARD_GRAVITY_M_S2
         gamma = meas.phi_bulk * DEFAULT_GRAIN_DENSITY * g
-        phi = math.radians(DEFAULT_INTERNAL_FRICTION_DEG)
-        inputs["assumed"] = [f"grain density {DEFAULT_GRAIN_DENSITY:g} kg/m3", f"internal friction {DEFAULT_INTERNAL_FRICTION_DEG:g} deg"]
+        phi = meas.surface.chord.angle_rad
+        inputs["assumed"] = [f"grain density {DEFAULT_GRAIN_DENSITY:g} kg/m3",
+                             f"internal friction = the measured angle of repose, {math.degrees(phi):.2f} deg"]
     m["pattern_inputs"] = inputs
     if not sections or meas.omega_rad_s == 0:
         return

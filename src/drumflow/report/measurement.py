@@ -200,8 +200,10 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
         ax.pcolormesh(c, c, np.where(z.codes > 0, z.codes, np.nan).T, shading="auto", cmap=cmap, vmin=0.5, vmax=3.5)
         _circle(ax, R)
         fr_ = z.mass_fractions
-        ax.legend(handles=[Patch(color=ZONE_STYLE[n][0], label=f"{ZONE_STYLE[n][1]}: {fr_[n]:.2f}") for n in names],
-                  fontsize=7, loc="upper right", title="zone: mass fraction", title_fontsize=7)
+        zone_legend = ax.legend(handles=[Patch(color=ZONE_STYLE[n][0], label=f"{ZONE_STYLE[n][1]}: {fr_[n]:.2f}")
+                                         for n in names],
+                                fontsize=7, loc="upper right", title="measured zone: mass fraction", title_fontsize=7)
+        ax.add_artist(zone_legend)  # kept when the pattern overlay adds its own legend
         ax.set_title("zones of 000 measured from the flow")
         pattern = meas.extra.get("pattern_overlay")
         if pattern is not None:
