@@ -193,42 +193,11 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
         written.append("profile")
     z = meas.extra.get("zones")
     if z is not None:
-        fig = new_figure(6, 6)
-        ax = fig.add_subplot()
-        names = sorted(ZONE_CODES, key=ZONE_CODES.get)  # in code order 1, 2, 3
-        cmap = ListedColormap([ZONE_STYLE[n][0] for n in names])
-        ax.pcolormesh(c, c, np.where(z.codes > 0, z.codes, np.nan).T, shading="auto", cmap=cmap, vmin=0.5, vmax=3.5)
-        _circle(ax, R)
-        fr_ = z.mass_fractions
-        zone_legend = ax.legend(handles=[Patch(color=ZONE_STYLE[n][0], label=f"{ZONE_STYLE[n][1]}: {fr_[n]:.2f}")
-                                         for n in names],
-                                fontsize=7, loc="upper right", title="measured zone: mass fraction", title_fontsize=7)
-        ax.add_artist(zone_legend)  # kept when the pattern overlay adds its own legend
-        ax.set_title("zones of 000 measured from the flow")
-        pattern = meas.extra.get("pattern_overlay")
-        if pattern is not None:
-            pattern(ax)
-        save_figure(fig, directory / "zones.png", dpi)
+        _zones_figure(meas, z, c, R, directory / "zones.png", dpi)
         written.append("zones")
     mix = meas.extra.get("mixing")
     if mix is not None:
-        fig = new_figure(10, 4)
-        ax, ax2 = fig.subplots(1, 2)
-        stride = max(1, len(mix.times) // 6)
-        for k in range(0, len(mix.times), stride):
-            ax2.plot(mix.axial_z - mix.interface_z, mix.axial_fraction_a[k], label=f"t = {mix.times[k] - mix.times[0]:.2f} s")
-        ax2.set_xlabel("axial distance from the initial interface [m]")
-        ax2.set_ylabel("fraction of species A")
-        ax2.set_title("axial concentration profiles (003 Figs. 11-12)")
-        ax2.legend(fontsize=6)
-        ax.plot(mix.times, mix.lacey, "o-", label="Lacey (corrected)")
-        ax.plot(mix.times, mix.lacey_uncorrected, "s--", label="1 - s^2/s0^2 (uncorrected)")
-        ax.plot(mix.times, mix.neighbour, "^-", label=f"nearest-neighbour index")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("mixing index")
-        ax.set_title(f"mixing (mean sample size {np.mean(mix.sample_size):.1f})")
-        ax.legend(fontsize=7)
-        save_figure(fig, directory / "mixing.png", dpi)
+        _mixing_figure(mix, directory / "mixing.png", dpi)
         written.append("mixing")
     if meas.frames is None:
         return written
@@ -246,3 +215,44 @@ def write_figures(meas, directory: Path, dpi: int = 120) -> list[str]:
     save_figure(fig, directory / "linear_density.png", dpi)
     written.append("linear_density")
     return written
+
+
+def _zones_figure(meas, z, c, R, path: Path, dpi: int) -> None:
+    """The measured zones of 000, with the analytic pattern drawn over them when it was built."""
+    fig = new_figure(6, 6)
+    ax = fig.add_subplot()
+    names = sorted(ZONE_CODES, key=ZONE_CODES.get)  # in code order 1, 2, 3
+    cmap = ListedColormap([ZONE_STYLE[n][0] for n in names])
+    ax.pcolormesh(c, c, np.where(z.codes > 0, z.codes, np.nan).T, shading="auto", cmap=cmap, vmin=0.5, vmax=3.5)
+    _circle(ax, R)
+    fr_ = z.mass_fractions
+    zone_legend = ax.legend(handles=[Patch(color=ZONE_STYLE[n][0], label=f"{ZONE_STYLE[n][1]}: {fr_[n]:.2f}")
+                                     for n in names],
+                            fontsize=7, loc="upper right", title="measured zone: mass fraction", title_fontsize=7)
+    ax.add_artist(zone_legend)  # kept when the pattern overlay adds its own legend
+    ax.set_title("zones of 000 measured from the flow")
+    pattern = meas.extra.get("pattern_overlay")
+    if pattern is not None:
+        pattern(ax)
+    save_figure(fig, path, dpi)
+
+
+def _mixing_figure(mix, path: Path, dpi: int) -> None:
+    """The mixing indices over time and the axial concentration profiles (003 Figs. 11-12)."""
+    fig = new_figure(10, 4)
+    ax, ax2 = fig.subplots(1, 2)
+    stride = max(1, len(mix.times) // 6)
+    for k in range(0, len(mix.times), stride):
+        ax2.plot(mix.axial_z - mix.interface_z, mix.axial_fraction_a[k], label=f"t = {mix.times[k] - mix.times[0]:.2f} s")
+    ax2.set_xlabel("axial distance from the initial interface [m]")
+    ax2.set_ylabel("fraction of species A")
+    ax2.set_title("axial concentration profiles (003 Figs. 11-12)")
+    ax2.legend(fontsize=6)
+    ax.plot(mix.times, mix.lacey, "o-", label="Lacey (corrected)")
+    ax.plot(mix.times, mix.lacey_uncorrected, "s--", label="1 - s^2/s0^2 (uncorrected)")
+    ax.plot(mix.times, mix.neighbour, "^-", label=f"nearest-neighbour index")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("mixing index")
+    ax.set_title(f"mixing (mean sample size {np.mean(mix.sample_size):.1f})")
+    ax.legend(fontsize=7)
+    save_figure(fig, path, dpi)
