@@ -17,9 +17,10 @@ from drumflow import __version__
 from drumflow.case import Case, CaseError, load_case
 from drumflow.core.files import RunLog, atomic_write_text, clean_stale_temporaries, write_json, write_netcdf
 from drumflow.measure.measure import analyse_source
+from drumflow.measure.result import Measurement
 from drumflow.models.analytic.model import analytic_answers, analytic_metrics, regime_summary
 from drumflow.report.html import render_report
-from drumflow.report.measurement import write_measurement
+from drumflow.report.measurement import centre_profile_dataset, write_measurement
 from drumflow.report.model_figures import draw as draw_figure
 from drumflow.report.pattern_figure import draw_pattern
 from drumflow.report.regime_map import draw_regime_map
@@ -79,7 +80,10 @@ def run(case: Case | str | Path | None = None, out: str | Path | None = None, re
         metrics["wall_time_s"] = wall_time_s
         log.info(f"model finished in {wall_time_s:.3f} s")
         if result.fields is not None:
-            write_netcdf(directory / "fields.nc", result.fields)
+            fields = result.fields
+            if isinstance(measurement, Measurement):  # the measured centre-normal profile beside the model's fields
+                fields = fields.merge(centre_profile_dataset(measurement))
+            write_netcdf(directory / "fields.nc", fields)
             log.info("wrote fields.nc")
         written_figures, captions = _draw_figures(case, result, measurement, directory)
         if case.output.figures:

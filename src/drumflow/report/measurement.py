@@ -86,13 +86,7 @@ def fields_dataset(meas) -> xr.Dataset:
         s = meas.surface
         ds["surface_height"] = ("x", s.heights, {"units": "m", "long_name": "free-surface height (half-bulk solid fraction)"})
         ds["frame_angle_of_repose"] = ("time", s.frame_angles_deg, {"units": "degree", "long_name": "mid-chord fitted angle per frame"})
-    if meas.layer is not None:
-        cl = meas.layer.centre
-        ds = ds.assign_coords(depth=("depth", cl.depth, {"units": "m", "long_name": "depth below the fitted surface line along the centre normal"}))
-        ds["profile_velocity_along_surface"] = ("depth", cl.u_t, {"units": "m s-1", "long_name": "downhill velocity component (lab frame), 003 Fig. 5"})
-        ds["profile_velocity_normal"] = ("depth", cl.u_n, {"units": "m s-1", "long_name": "velocity component into the bed"})
-        ds["profile_solid_fraction"] = ("depth", cl.phi, {"units": "1"})
-        ds["profile_granular_temperature"] = ("depth", cl.theta, {"units": "m2 s-2"})
+    ds = ds.merge(centre_profile_dataset(meas))
     mix = meas.extra.get("mixing")
     if mix is not None:
         ds["lacey_index"] = ("time", mix.lacey, {"units": "1", "long_name": "Lacey index (sampling-corrected)"})
@@ -115,6 +109,22 @@ def fields_dataset(meas) -> xr.Dataset:
                      "kernel": f"cell {f.grid.cell_m:g} m binning + Gaussian sigma {f.kernel_width_m:g} m",
                      "source_kind": meas.metrics.get("source_kind", "")})
     return ds
+
+
+def centre_profile_dataset(meas) -> xr.Dataset:
+    """The profile through the drum centre normal to the fitted surface (downhill and normal
+    velocity, solid fraction, granular temperature against the depth below the surface line);
+    empty without a flowing layer. A run's fields.nc carries it too (:func:`drumflow.api.run`)."""
+    if meas.layer is None:
+        return xr.Dataset()
+    cl = meas.layer.centre
+    depth = {"depth": ("depth", cl.depth, {"units": "m", "long_name": "depth below the fitted surface line along the centre normal"})}
+    return xr.Dataset({
+        "profile_velocity_along_surface": ("depth", cl.u_t, {"units": "m s-1", "long_name": "downhill velocity component (lab frame), 003 Fig. 5"}),
+        "profile_velocity_normal": ("depth", cl.u_n, {"units": "m s-1", "long_name": "velocity component into the bed"}),
+        "profile_solid_fraction": ("depth", cl.phi, {"units": "1", "long_name": "solid volume fraction on the centre normal"}),
+        "profile_granular_temperature": ("depth", cl.theta, {"units": "m2 s-2", "long_name": "granular temperature on the centre normal"}),
+    }, coords=depth)
 
 
 def _circle(ax, R):

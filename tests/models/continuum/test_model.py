@@ -56,6 +56,9 @@ def test_result_folder_has_fields_metrics_and_figures(full_run):
             assert ds[v].dims == ("time", "y", "x"), v
             assert ds[v].attrs["units"], v
             assert ds[v + "_mean"].dims == ("y", "x"), v
+        # the measured profile through the centre normal to the surface, as drumflow measure writes it
+        for v in ("profile_velocity_along_surface", "profile_solid_fraction", "profile_granular_temperature"):
+            assert ds[v].dims == ("depth",) and ds[v].attrs["units"], v
         np.testing.assert_allclose(ds["time"].values, [0.0, 0.05, 0.1, 0.15, 0.2], atol=1e-12)
         assert ds["x"].attrs["units"] == "m" and ds["time"].attrs["units"] == "s"
         assert np.isnan(ds["phi_s"].values[:, 0, 0]).all()          # a corner: outside the drum
