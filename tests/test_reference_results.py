@@ -25,6 +25,8 @@ DATA = HERE / "data" / "reference"
 #: 001's 75 mm drum at 10 rpm, l/R = 1/15, deterministic) rolls at 32.91 deg with a flowing depth of
 #: 14.4 mm (001 Table I: 33.7 deg for glass at 10 rpm). A change that moves them further than the
 #: tolerance is a change of the physics and says so where it changes these numbers.
+#: 001 Table I, dry glass at 10 rpm (the default case's drum, fill and speed), measured [deg]
+TABLE_I_GLASS_10RPM_DEG = 33.7
 PHYSICS_PINS = {"default_continuum": {"angle_of_repose_deg": (32.91, 0.3), "flowing_depth_m": (0.0144, 0.001)}}
 
 
@@ -38,6 +40,8 @@ def test_reference_case_metrics_are_unchanged(name, rtol, tmp_path):
     metrics, _ = run_reference(name, tmp_path)
     for key, (value, tolerance) in PHYSICS_PINS.get(name, {}).items():
         assert abs(metrics[key] - value) <= tolerance, f"{name}: {key} = {metrics[key]} (pinned {value} +- {tolerance})"
+    if name == "default_continuum":  # the default case is a Table I row (glass, 10 rpm, fill 0.25): 33.7 deg measured
+        assert abs(metrics["angle_of_repose_deg"] - TABLE_I_GLASS_10RPM_DEG) <= 1.0
     assert_metrics_equal(comparable_metrics(metrics), _expected(name), rtol)
 
 
