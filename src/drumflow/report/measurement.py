@@ -260,7 +260,7 @@ def _mixing_figure(mix, path: Path, dpi: int) -> None:
     ax2.legend(fontsize=6)
     ax.plot(mix.times, mix.lacey, "o-", label="Lacey (corrected)")
     ax.plot(mix.times, mix.lacey_uncorrected, "s--", label="1 - s^2/s0^2 (uncorrected)")
-    ax.plot(mix.times, mix.neighbour, "^-", label=f"nearest-neighbour index")
+    ax.plot(mix.times, mix.neighbour, "^-", label="nearest-neighbour index")
     ax.set_xlabel("time [s]")
     ax.set_ylabel("mixing index")
     ax.set_title(f"mixing (mean sample size {np.mean(mix.sample_size):.1f})")
