@@ -141,3 +141,18 @@ def test_group_mean_is_the_net_outflow_of_a_merged_group_over_its_volume():
     np.testing.assert_allclose(flat_mean[single], div.ravel()[single], rtol=1e-14, atol=0)
     assert np.all(mean[~g.active] == 0.0)
     assert np.any(groups[g.active.ravel()] != np.nonzero(g.active.ravel())[0])  # some cells merged
+
+
+def test_the_fallback_bounds_leave_a_round_off_negative_group_without_outflow_alone():
+    """A group whose mass is -1e-23 by round-off and that has no outflow (the state that stopped a
+    20 rpm calibration run with a division by zero): its outflow factor stays 1; a group that would
+    go over phi_max has its inflow capped at phi_max V - m, one that would go below 0 its outflow at m."""
+    mass = np.array([-1e-23, 0.3, 0.1])
+    vol = np.ones(3)
+    inflow = np.array([0.0, 0.5, 0.0])
+    outflow = np.array([0.0, 0.0, 0.4])
+    rup, rlo = np.empty(3), np.empty(3)
+    op._fallback_factors(mass, inflow, outflow, vol, 0.635, rup, rlo)
+    assert rlo[0] == 1.0 and rup[0] == 1.0
+    assert rup[1] == pytest.approx((0.635 - 0.3) / 0.5, rel=1e-14) and rlo[1] == 1.0
+    assert rlo[2] == pytest.approx(0.1 / 0.4, rel=1e-14) and rup[2] == 1.0

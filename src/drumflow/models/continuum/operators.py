@@ -156,6 +156,22 @@ def _group_sums(q, volume, group):
 
 
 @njit(cache=True)
+def _fallback_factors(mass_g, inflow, outflow, vol_g, phi_max, rup, rlo):
+    """Face-factor bounds of :func:`bounded_update`'s fallback, without credits: ``rup`` caps a
+    group's inflow at ``phi_max V - m``, ``rlo`` its outflow at ``m`` (a group whose mass is at or
+    below zero by round-off, ``m = -1e-23``, and that has no outflow keeps ``rlo = 1``)."""
+    for g in range(mass_g.size):
+        rup[g] = 1.0
+        rlo[g] = 1.0
+        if vol_g[g] <= 0.0:
+            continue
+        if inflow[g] > 0.0 and mass_g[g] + inflow[g] > phi_max * vol_g[g]:
+            rup[g] = max(0.0, phi_max * vol_g[g] - mass_g[g]) / inflow[g]
+        if outflow[g] > 0.0 and outflow[g] > mass_g[g]:
+            rlo[g] = max(0.0, mass_g[g]) / outflow[g]
+
+
+@njit(cache=True)
 def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
     """``phi_new = phi - dt/V sum_f F_f n_f`` on merged cells (each group of cut cells shares one
     value, updated with the group volume), with face fluxes scaled down where needed so that
@@ -201,15 +217,7 @@ def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
         # guaranteed fallback: no outflow credit for the upper bound, no inflow credit for the
         # lower one (then m + In <= phi_max V and Out <= m hold cell by cell)
         _group_in_out(Fx, Fy, lx, ly, dt, group, inflow, outflow)
-        for g in range(n):
-            rup[g] = 1.0
-            rlo[g] = 1.0
-            if vol_g[g] <= 0.0:
-                continue
-            if inflow[g] > 0.0 and mass_g[g] + inflow[g] > phi_max * vol_g[g]:
-                rup[g] = max(0.0, phi_max * vol_g[g] - mass_g[g]) / inflow[g]
-            if outflow[g] > mass_g[g]:
-                rlo[g] = max(0.0, mass_g[g]) / outflow[g]
+        _fallback_factors(mass_g, inflow, outflow, vol_g, phi_max, rup, rlo)
         min_factor = _scale_faces(Fx, Fy, lx, ly, group, rup, rlo, min_factor)
     _group_in_out(Fx, Fy, lx, ly, dt, group, inflow, outflow)
     out = np.zeros((ny, nx))
