@@ -15,7 +15,7 @@ each of its dataclass fields that the case sets, the input it takes (a bare ``pa
 the input of the same name). The inputs (:func:`~drumflow.models.continuum.closures.registry.closure_inputs`)
 are the keys of ``[model.continuum]`` and of its ``numerics`` table with every absent value
 resolved (``inertial_number_i0``, ``restitution_coefficient``, ``internal_friction_angle_deg``,
-``wall_friction``, ``wall_restitution``, ``end_wall_friction`` from the material;
+``wall_friction``, ``wall_restitution`` from the material;
 ``dilatancy_phi_c`` from ``phi_max_eq11``; ``viscosity_max_pa_s`` infinite), plus
 ``particle_density_kg_m3``, ``particle_diameter_m``, ``mu_s``, ``mu_d`` (the material),
 ``fluid_density_kg_m3``, ``fluid_viscosity_pa_s`` (the fluid), ``drum_length_m``,

@@ -15,11 +15,15 @@ Numerics whose best value depends on the solid-stress closure are ``None`` by de
 the closure's value from :data:`CLOSURE_DEFAULTS`, the one table of them
 (:func:`drumflow.models.continuum.setup.numerical_setting` reads it when a run is set up).
 
+The defaults that are calibrations (not measured properties: the end-wall friction, E_r, the
+dilatancy law's b and phi_c, the shear-rate cap and the regularisations) come from
+:mod:`drumflow.case.calibration`, the one declaration of them and of what they were fitted on.
+
 Every field has a default, bounds and a description; unknown keys are errors (``extra="forbid"``).
 A physics field left ``None`` takes the material's value when the closures are built
 (:func:`drumflow.models.continuum.closures.registry.closure_inputs`): ``inertial_number_i0``,
 ``restitution_coefficient``, ``internal_friction_angle_deg``, ``wall_friction``,
-``wall_restitution``, ``end_wall_friction``. ``frictional = None`` resolves to ``"schaeffer"`` with
+``wall_restitution``. ``frictional = None`` resolves to ``"schaeffer"`` with
 kinetic theory and ``"none"`` with mu(I), and is written back resolved. Angles are in degrees
 here; they become radians only in :mod:`drumflow.models.continuum.closures.angles`.
 
@@ -40,6 +44,7 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
+from drumflow.case.calibration import calibrated
 from drumflow.case.closure_registry import closure_names
 from drumflow.case.steady import steady_state_settings
 
@@ -124,18 +129,18 @@ class ContinuumNumerics(BaseModel):
         "its 20 rpm bed at l/R 1/20 no longer settles); docs/models/continuum.md",
     )
     shear_rate_reg_per_s: float = Field(
-        1e-3, ge=0, le=10,
+        calibrated("model.continuum.numerics.shear_rate_reg_per_s"), ge=0, le=10,
         description="gamma_reg of eta = mu p / sqrt(gamma_dot^2 + gamma_reg^2) in the mu(I) and frictional "
         "viscosities [1/s] (validation/continuum_regularisation: the angle stops changing as it falls)",
     )
     shear_rate_cap_factor: float = Field(
-        10.0, ge=0, le=1e4,
+        calibrated("model.continuum.numerics.shear_rate_cap_factor"), ge=0, le=1e4,
         description="the closures see min(gamma_dot, factor sqrt(g/d)) (700 1/s for 2 mm beads; 0: no cap); a guard "
         "against Green-Gauss gradients in sliver cut cells, counted per run in metrics.json guard_counts "
         "(docs/models/continuum.md, Numerical safeguards)",
     )
     end_wall_slip_reg_m_s: float = Field(
-        1e-4, gt=0, le=0.1,
+        calibrated("model.continuum.numerics.end_wall_slip_reg_m_s"), gt=0, le=0.1,
         description="u_reg of the end-wall friction's u'/sqrt(|u'|^2 + u_reg^2) [m/s] (docs/models/continuum-walls.md: "
         "the default case's angle moves by +0.003 deg from 1e-4 to 1e-5 and by -0.04 deg at 1e-3)",
     )
@@ -192,7 +197,7 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
     phi_min_eq11: float = Field(0.57, gt=0, lt=1, description="phi_min of 001 eq 11 [-]")
     phi_max_eq11: float = Field(0.635, gt=0, lt=1, description="phi_max of 001 eq 11 [-]")
     e_r_pa: float = Field(
-        0.05, gt=0,
+        calibrated("model.continuum.e_r_pa"), gt=0,
         description="E_r of 001 eq 11 [Pa]: 0.05 Pa (a bed at rest packs at 0.60-0.61, 001 measured 0.618); the "
         "printed 0.05 GPa (5e7) keeps every bed at 0.5702 and needs numerics.solid_pressure_coupling = "
         "'explicit' (docs/models/continuum-solid-stress.md)",
@@ -200,10 +205,13 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
     eq11_exponent_0: float = Field(3.0, gt=0, description="eta_0 of 001 eq 11 [-]")
     eq11_exponent_1: float = Field(5.0, gt=0, description="eta_1 of 001 eq 11 [-]")
     dilatancy_b: float = Field(
-        0.31, gt=0, le=10, description="b of the dilatancy law phi(I) = phi_c / (1 + b I) [-] (unverified default)"
+        calibrated("model.continuum.dilatancy_b"), gt=0, le=10,
+        description="b of the dilatancy law phi(I) = phi_c / (1 + b I) [-]; default: a chosen calibration "
+        "(drumflow.case.calibration: the order of measured dilatancy, not fitted)",
     )
     dilatancy_phi_c: float | None = Field(
-        None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_max_eq11"
+        None, gt=0, lt=1, description="phi_c of the dilatancy law [-]; default: phi_max_eq11 (a chosen calibration, "
+        "drumflow.case.calibration)"
     )
 
     # --- kinetic theory ---------------------------------------------------------------------------
@@ -241,8 +249,11 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
         description="friction of the drum's flat end walls on the cross-section (Jop et al. 2005 side-wall "
         "term, docs/models/continuum-walls.md): coulomb, or none (an infinitely long drum)",
     )
-    end_wall_friction: float | None = Field(
-        None, ge=0, le=5, description="grain-end-wall friction coefficient [-]; default: the material's wall_friction"
+    end_wall_friction: float = Field(
+        calibrated("model.continuum.end_wall_friction"), ge=0, le=5,
+        description="effective grain-end-wall friction coefficient mu_w K [-] (K = 1: the wall-normal stress is "
+        "the granular pressure); default: the calibrated value (drumflow.case.calibration: fitted on 001 Table I "
+        "dry glass at 5, 10, 20 rpm)",
     )
     specularity: float = Field(0.1, ge=0, le=1, description="specularity coefficient of 002 eq 33 [-]")
     wall_friction: float | None = Field(

@@ -97,7 +97,7 @@ def closure_inputs(settings, material, fluid, drum_length_m: float | None = None
         internal_friction_angle_deg=_friction_angle_deg(settings, material),
         wall_friction=_given(settings.wall_friction, material.wall_friction),
         wall_restitution=_given(settings.wall_restitution, e),
-        end_wall_friction=_given(settings.end_wall_friction, material.wall_friction),
+        end_wall_friction=settings.end_wall_friction,
     )
     return inputs
 

@@ -1,0 +1,94 @@
+"""The calibrations of the continuum model: every default value of ``[model.continuum]`` that is
+neither a measured property nor a value printed by a source, declared once, with what it was
+chosen or fitted on and how to redo it. The case schema (:mod:`drumflow.case.continuum`) takes its
+defaults from here, the model documentation (``docs/models/continuum.md``, "Calibrations") and
+``validation/continuum_table1/`` report them.
+
+Kinds:
+
+* ``fitted``: fitted by ``drumflow calibrate`` on the rows named; every other row of the
+  validation is a prediction and is reported apart.
+* ``measured-property``: set so that the model reproduces a measured property that is not an
+  angle of repose (no Table I row was used).
+* ``chosen``: an interpretation or a literature order of magnitude, not fitted to the drum data;
+  its sensitivity is reported.
+* ``convergence``: a regularisation or a guard whose value is chosen inside the range where the
+  result no longer changes (the check is named).
+
+Sensitivities are d(theta_m)/d(parameter) in degrees per unit of the parameter on 001's dry glass
+drum at 10 rpm, l/R = 1/37.5 (``validation/continuum_table1/README.md``, "Sensitivities").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """One calibrated default: the case key, its value and unit, its kind, and its evidence."""
+
+    key: str
+    value: float
+    unit: str
+    kind: Literal["fitted", "measured-property", "chosen", "convergence"]
+    basis: str
+
+
+#: 001 Table I rows the fitted calibrations were fitted on: (material, condition, rpm)
+FITTED_ROWS: tuple[tuple[str, str, float], ...] = (("glass", "dry", 5.0), ("glass", "dry", 10.0), ("glass", "dry", 20.0))
+
+CALIBRATIONS: tuple[Calibration, ...] = (
+    Calibration(
+        "model.continuum.end_wall_friction", 0.40, "-", "fitted",
+        "effective Coulomb coefficient mu_w K of the end walls (lateral-pressure coefficient K = 1: the "
+        "wall-normal stress is the isotropic granular pressure); fitted on 001 Table I dry glass at 5, 10 "
+        "and 20 rpm (theta_m, sigma = the table's scatter), l/R = 1/37.5, by `drumflow calibrate "
+        "examples/calibrate_continuum_end_walls.toml`",
+    ),
+    Calibration(
+        "model.continuum.e_r_pa", 0.05, "Pa", "measured-property",
+        "E_r of 001 eq 11 set so that a bed at rest packs at 0.60-0.61, against 001's measured 0.618 "
+        "(the printed 0.05 GPa keeps every bed at 0.5702); no angle was used",
+    ),
+    Calibration(
+        "model.continuum.dilatancy_b", 0.31, "-", "chosen",
+        "b of the dilatancy law phi(I) = phi_c/(1 + b I): the order of measured dilatancy of glass beads, "
+        "not fitted to 001",
+    ),
+    Calibration(
+        "model.continuum.dilatancy_phi_c", 0.635, "-", "chosen",
+        "phi_c of the dilatancy law = phi_max of 001 eq 11 (random close packing, the packing of steady "
+        "shear as I -> 0); phi_c = phi_min = 0.57 diverges",
+    ),
+    Calibration(
+        "model.continuum.numerics.shear_rate_cap_factor", 10.0, "-", "convergence",
+        "the closures see min(gamma_dot, factor sqrt(g/d)): a guard against Green-Gauss gradients in "
+        "sliver cut cells, 7-25 times the flowing layer's shear rates; counted per run (guard_counts)",
+    ),
+    Calibration(
+        "model.continuum.numerics.shear_rate_reg_per_s", 1e-3, "1/s", "convergence",
+        "gamma_reg of the mu(I) viscosity: angle and depth converged to 0.02 deg and 0.01 mm from 0.1 1/s "
+        "down (validation/continuum_regularisation)",
+    ),
+    Calibration(
+        "model.continuum.numerics.end_wall_slip_reg_m_s", 1e-4, "m/s", "convergence",
+        "u_reg of the end-wall friction: the default case's angle moves by +0.003 deg from 1e-4 to 1e-5 m/s",
+    ),
+)
+
+_BY_KEY = {c.key: c for c in CALIBRATIONS}
+
+
+def calibrated(key: str) -> float:
+    """The calibrated default of the case key ``key`` (e.g. ``"model.continuum.e_r_pa"``)."""
+    return _BY_KEY[key].value
+
+
+def calibration(key: str) -> Calibration:
+    """The declaration of the calibrated case key ``key``."""
+    return _BY_KEY[key]
+
+
+__all__ = ["CALIBRATIONS", "Calibration", "FITTED_ROWS", "calibrated", "calibration"]
