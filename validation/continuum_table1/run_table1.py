@@ -1,15 +1,29 @@
-"""Validation of the continuum model against 001 Table I (dynamic angle of repose, 75 mm drum, 30 mm
-long, 2 mm beads, fill 0.25): mu(I) runs of dry glass at 5, 10 and 20 rpm, submerged glass at 10
-rpm, POM and steel dry at 10 rpm, plus glass at 10 rpm without end-wall friction (the 2D model
-alone) and the kinetic-theory + Schaeffer closure (reported beside, not a target).
+"""Validation of the continuum model against 001 Table I: all 18 rows (POM, glass, steel; dry and
+submerged; 5, 10, 20 rpm) of the dynamic angle of repose theta_m in 001's drum (R = 75 mm, L = 30 mm,
+fill 0.25, 2 mm beads), plus two runs reported beside (glass dry at 10 rpm without end-wall
+friction, and with kinetic theory + Schaeffer).
 
-Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``); its result folder
-lands in ``out/<name>/``. The script writes ``table.md``, ``table.csv`` and ``table1.png`` here.
+Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``) with the case's
+defaults -- the calibrated values of ``drumflow.case.calibration`` included -- and lands in
+``out/<variant>/<row>/``. A variant is one set of numerics:
 
-    python validation/continuum_table1/run_table1.py [--mesh 20] [--duration 4] [--only glass_dry_10]
+    python validation/continuum_table1/run_table1.py run --variant mesh37.5           # 001's mesh
+    python validation/continuum_table1/run_table1.py run --variant mesh15 --mesh 15   # the default case's
+    python validation/continuum_table1/run_table1.py run --variant mesh37.5_dt0.5 --dt-factor 0.5
+    python validation/continuum_table1/run_table1.py run --variant mesh50 --mesh 50
+    python validation/continuum_table1/run_table1.py table        # table.md, table.csv, table1.png
 
-Targets (issue 4): each dry angle within 2 deg of Table I; the angle rises with speed; submerged
-glass above dry glass at 10 rpm. Out of the default test run (minutes per case).
+``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting
+(``numerics.key=value`` one of its numerics table); a row
+whose ``metrics.json`` exists is read, not rerun. ``--dt-factor f`` multiplies every time-step
+limit (the Courant number, the acoustic Courant numbers of the implicit solid pressure and of the
+start-up, the largest step). Each row's result is also written to ``results/<variant>.csv``
+(committed), which ``table`` reads.
+
+Angles: ``angle_of_repose_max_local_deg`` is 001's definition (the largest angle of the local free
+surface plane; straight lines over windows of half-width W = max(3 d, L/5) along the chord, L the
+half-chord), ``angle_of_repose_deg`` the mid-chord fit. ``windows`` lists, per row, the max-local
+angle for W = 2, 3, 5, 8 d and L/5 on the run's time-averaged surface.
 """
 
 from __future__ import annotations
@@ -17,155 +31,205 @@ from __future__ import annotations
 import argparse
 import csv
 import json
+import math
 import platform
 import time
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
+RESULTS = HERE / "results"
 
-#: 001 Table I, dynamic angle of repose [deg]: (material, fluid) -> {rpm: angle}
+#: 001 Table I, theta_m [deg]: (material, condition) -> {rpm: angle}
 TABLE_I = {
-    ("pom", "air"): {5: 32.3, 10: 35.2, 20: 41.3},
-    ("pom", "water"): {5: 34.4, 10: 40.7, 20: 49.9},
-    ("glass", "air"): {5: 31.3, 10: 33.7, 20: 39.1},
-    ("glass", "water"): {5: 31.0, 10: 36.0, 20: 42.6},
-    ("steel", "air"): {5: 28.6, 10: 30.8, 20: 35.9},
-    ("steel", "water"): {5: 26.9, 10: 30.4, 20: 35.6},
+    ("pom", "dry"): {5: 32.3, 10: 35.2, 20: 41.3},
+    ("pom", "submerged"): {5: 34.4, 10: 40.7, 20: 49.9},
+    ("glass", "dry"): {5: 31.3, 10: 33.7, 20: 39.1},
+    ("glass", "submerged"): {5: 31.0, 10: 36.0, 20: 42.6},
+    ("steel", "dry"): {5: 28.6, 10: 30.8, 20: 35.9},
+    ("steel", "submerged"): {5: 26.9, 10: 30.4, 20: 35.6},
 }
+FLUID = {"dry": "air", "submerged": "water"}
 
-#: name -> (material, fluid, rpm, extra [model.continuum] settings)
-RUNS = {
-    "glass_dry_5": ("glass", "air", 5.0, {}),
-    "glass_dry_10": ("glass", "air", 10.0, {}),
-    "glass_dry_20": ("glass", "air", 20.0, {}),
-    "glass_submerged_10": ("glass", "water", 10.0, {}),
-    "pom_dry_10": ("pom", "air", 10.0, {}),
-    "steel_dry_10": ("steel", "air", 10.0, {}),
-    "glass_dry_10_no_end_walls": ("glass", "air", 10.0, {"end_walls": "none"}),
-    "glass_dry_10_kinetic_theory": ("glass", "air", 10.0, {"solid_stress": "kinetic_theory",
-                                                           "frictional": "schaeffer"}),
+#: row name -> (material, condition, rpm, extra [model.continuum] settings)
+ROWS = {f"{m}_{c}_{rpm}": (m, c, float(rpm), {}) for (m, c), by in TABLE_I.items() for rpm in by}
+EXTRAS = {
+    "glass_dry_10_no_end_walls": ("glass", "dry", 10.0, {"end_walls": "none"}),
+    "glass_dry_10_kinetic_theory": ("glass", "dry", 10.0, {"solid_stress": "kinetic_theory", "frictional": "schaeffer"}),
 }
+ALL = {**ROWS, **EXTRAS}
+#: half-widths of the local-plane windows studied, in grain diameters
+WINDOWS_D = (2.0, 3.0, 5.0, 8.0)
 
 
-def case_dict(material, fluid, rpm, extra, mesh, duration, out):
+def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: dict, out: Path) -> dict:
+    material, condition, rpm, extra = ALL[row]
     cont = {"cell_size_over_radius": 1.0 / mesh, "duration_s": duration, "stop_at_steady": True,
             "steady_settle_s": 1.0, "progress": False}
     cont.update(extra)
+    numerics = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("numerics.")}
+    cont.update({k: v for k, v in sets.items() if not k.startswith("numerics.")})
+    if numerics:
+        cont["numerics"] = numerics
+    if dt_factor != 1.0:
+        from drumflow.case.continuum import CLOSURE_DEFAULTS, ContinuumNumerics
+
+        base = ContinuumNumerics()
+        stress = cont.get("solid_stress", "mu_i")
+        num = {}
+        for key in ("courant", "max_time_step_s", "acoustic_courant_implicit", "acoustic_courant_start_up"):
+            value = getattr(base, key)
+            if value is None:
+                value = CLOSURE_DEFAULTS[key].get(stress, CLOSURE_DEFAULTS[key]["mu_i"])
+            num[key] = dt_factor * value
+        cont["numerics"] = {**num, **numerics}
     return {
         "material": {"name": material},
-        "fluid": {"name": fluid},
+        "fluid": {"name": FLUID[condition]},
         "operation": {"speed_rpm": rpm, "fill": 0.25},
         "model": {"kind": "continuum", "continuum": cont},
         "output": {"directory": str(out)},
     }
 
 
-def run_one(name, mesh, duration):
+def window_study(folder: Path) -> dict:
+    """Max-local angle [deg] of the run's time-averaged steady surface for each window half-width."""
+    import xarray as xr
+
+    from drumflow.case import build_case
+    from drumflow.case.schema import read_toml
+    from drumflow.core.frames import DrumGeometry
+    from drumflow.core.surface import max_local_angle
+    from drumflow.measure.coarse_grain import bulk_solid_fraction
+    from drumflow.measure.continuum import continuum_fields
+    from drumflow.measure.surface import fit_chord, surface_heights
+
+    case = build_case(read_toml(folder / "case.toml"))
+    metrics = json.loads((folder / "metrics.json").read_text())
+    d = case.material.particle_diameter_m
+    with xr.open_dataset(folder / "fields.nc") as ds:
+        ds = ds.sel(time=ds["time"] >= metrics.get("averaged_from_s", 0.0) - 1e-9).load()
+    f = continuum_fields(ds, DrumGeometry.from_case(case), d)
+    ys = surface_heights(f.solid_fraction, f.grid.centers, 0.5 * bulk_solid_fraction(f.solid_fraction))
+    chord = fit_chord(f.grid.centers, ys, case.drum.radius_m)
+    h = case.drum.radius_m * case.model.continuum.cell_size_over_radius
+    out = {"half_chord_mm": 1e3 * chord.half_chord_m, "cell_mm": 1e3 * h}
+    for w in WINDOWS_D:
+        out[f"W{w:g}d"] = math.degrees(max_local_angle(f.grid.centers, ys, chord, w * d))
+    out["W_L/5"] = math.degrees(max_local_angle(f.grid.centers, ys, chord, chord.half_chord_m / 5))
+    out["W_default_d"] = max(3.0 * d, chord.half_chord_m / 5) / d
+    return out
+
+
+def run_row(row: str, variant: str, mesh: float, duration: float, dt_factor: float, sets: dict) -> dict:
     from drumflow import api
     from drumflow.case import build_case
     from drumflow.core.result import RunStopped
 
-    material, fluid, rpm, extra = RUNS[name]
-    out = HERE / "out" / name
-    row = {"run": name, "material": material, "fluid": fluid, "rpm": rpm,
-           "table_i_deg": TABLE_I[(material, fluid)].get(int(rpm)), "mesh": f"1/{mesh:g}"}
-    t0 = time.time()
-    try:
-        result = api.run(build_case(case_dict(material, fluid, rpm, extra, mesh, duration, out)))
-    except (RunStopped, ValueError) as exc:
-        row.update(status="not run", note=str(exc).splitlines()[0][:160])
-        return row
-    m = result.metrics
-    row.update(
-        status="ok", angle_deg=m.get("angle_of_repose_deg"), flowing_depth_mm=1e3 * m.get("flowing_depth_m", float("nan")),
-        steady=m.get("steady_state_reached"), simulated_s=m.get("simulated_time_s"),
-        wall_s=round(time.time() - t0, 1), wall_s_per_sim_s=m.get("wall_time_per_simulated_s"),
-        mass_drift=m.get("solid_mass_drift_relative"),
+    material, condition, rpm, _ = ALL[row]
+    folder = HERE / "out" / variant / row
+    rec = {"row": row, "variant": variant, "material": material, "condition": condition, "rpm": rpm,
+           "table_i_deg": TABLE_I[(material, condition)][int(rpm)], "mesh": mesh, "dt_factor": dt_factor,
+           "sets": json.dumps(sets, sort_keys=True)}
+    if not (folder / "metrics.json").exists():
+        t0 = time.time()
+        try:
+            api.run(build_case(case_dict(row, mesh, duration, dt_factor, sets, folder)))
+        except (RunStopped, ValueError) as exc:
+            rec.update(status="stopped", note=str(exc).splitlines()[0][:200])
+            return rec
+        rec["wall_s"] = round(time.time() - t0, 1)
+    m = json.loads((folder / "metrics.json").read_text())
+    rec.update(
+        status="ok", theta_m_deg=m.get("angle_of_repose_max_local_deg"), fit_deg=m.get("angle_of_repose_deg"),
+        frame_std_deg=m.get("angle_of_repose_frame_std_deg"), flowing_depth_mm=1e3 * m.get("flowing_depth_m", math.nan),
+        regime=m.get("regime"), steady=m.get("steady_state_reached"), simulated_s=m.get("simulated_time_s"),
+        time_step_mean_s=m.get("time_step_mean_s"), wall_s_per_sim_s=m.get("wall_time_per_simulated_s"),
+        mass_drift=m.get("solid_mass_drift_relative"), cells=m.get("cells"),
     )
-    if row["table_i_deg"] is not None and row["angle_deg"] is not None:
-        row["error_deg"] = row["angle_deg"] - row["table_i_deg"]
-    return row
+    rec.setdefault("wall_s", m.get("wall_time_s"))
+    rec["windows"] = json.dumps({k: round(v, 3) for k, v in window_study(folder).items()})
+    return rec
 
 
-def write_table(rows, mesh):
-    keys = ["run", "material", "fluid", "rpm", "mesh", "status", "angle_deg", "table_i_deg", "error_deg",
-            "flowing_depth_mm", "steady", "simulated_s", "wall_s", "wall_s_per_sim_s", "mass_drift", "note"]
-    with open(HERE / "table.csv", "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
-        w.writeheader()
-        w.writerows(rows)
-
-    def fmt(v, spec):
-        return format(v, spec) if isinstance(v, (int, float)) and v is not None else ("" if v is None else str(v))
-
-    lines = [f"Continuum model (mu(I), end-wall friction) vs 001 Table I; mesh l/R = 1/{mesh:g}; "
-             f"{platform.processor() or platform.machine()}, {time.strftime('%Y-%m-%d')}", "",
-             "| run | angle [deg] | Table I [deg] | error [deg] | flowing depth [mm] | steady | wall s / sim s | note |",
-             "|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['run']} | {fmt(r.get('angle_deg'), '.1f')} | {fmt(r.get('table_i_deg'), '.1f')} | "
-                     f"{fmt(r.get('error_deg'), '+.1f')} | {fmt(r.get('flowing_depth_mm'), '.1f')} | "
-                     f"{r.get('steady', '')} | {fmt(r.get('wall_s_per_sim_s'), '.0f')} | {r.get('note', '')} |")
-    (HERE / "table.md").write_text("\n".join(lines) + "\n")
-    print("\n".join(lines))
+KEYS = ["row", "variant", "material", "condition", "rpm", "mesh", "dt_factor", "sets", "status", "table_i_deg",
+        "theta_m_deg", "fit_deg", "frame_std_deg", "flowing_depth_mm", "regime", "steady", "simulated_s",
+        "time_step_mean_s", "wall_s", "wall_s_per_sim_s", "mass_drift", "cells", "windows", "note"]
 
 
-def write_figure(rows):
-    import matplotlib
+def save_results(variant: str, recs: list[dict]) -> None:
+    """Merge ``recs`` into ``results/<variant>.csv`` (under a lock: two runners may share a variant)."""
+    import fcntl
+    import os
 
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
-    tab = TABLE_I[("glass", "air")]
-    a1.plot(list(tab), list(tab.values()), "ks--", label="001 Table I, dry glass")
-    sims = [r for r in rows if r["run"].startswith("glass_dry_") and r["run"][10:].isdigit() and r["status"] == "ok"]
-    sims.sort(key=lambda r: r["rpm"])
-    a1.plot([r["rpm"] for r in sims], [r["angle_deg"] for r in sims], "o-", color="C0", label="drumflow continuum")
-    for r in rows:
-        if r["run"] == "glass_dry_10_no_end_walls" and r["status"] == "ok":
-            a1.plot([10], [r["angle_deg"]], "v", color="C3", label="continuum, no end-wall friction")
-    a1.set_xlabel("drum speed [rpm]")
-    a1.set_ylabel("dynamic angle of repose [deg]")
-    a1.legend(fontsize=8)
-    names = [r["run"] for r in rows if r["status"] == "ok" and r.get("table_i_deg") is not None]
-    x = range(len(names))
-    sim = [next(r for r in rows if r["run"] == n)["angle_deg"] for n in names]
-    ref = [next(r for r in rows if r["run"] == n)["table_i_deg"] for n in names]
-    a2.bar([i - 0.2 for i in x], ref, width=0.4, color="0.6", label="001 Table I")
-    a2.bar([i + 0.2 for i in x], sim, width=0.4, color="C0", label="drumflow continuum")
-    a2.set_xticks(list(x))
-    short = {"glass_dry_10_no_end_walls": "glass\n10 rpm\nno end\nwalls"}
-    a2.set_xticklabels([short.get(n, n.replace("_submerged", "\nwater").replace("_dry", "\ndry").replace("_", "\n") + " rpm")
-                        for n in names], fontsize=7)
-    a2.set_ylabel("angle [deg]")
-    a2.set_ylim(0, 50)
-    a2.legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(HERE / "table1.png", dpi=110)
+    RESULTS.mkdir(exist_ok=True)
+    path = RESULTS / f"{variant}.csv"
+    with open(RESULTS / f".{variant}.lock", "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        old = {r["row"]: r for r in read_results(variant)}
+        old.update({r["row"]: r for r in recs})
+        tmp = path.with_suffix(f".csv.{os.getpid()}.tmp")
+        with open(tmp, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=KEYS, extrasaction="ignore")
+            w.writeheader()
+            w.writerows([old[k] for k in ALL if k in old])
+        tmp.replace(path)
 
 
-def main():
+def read_results(variant: str) -> list[dict]:
+    path = RESULTS / f"{variant}.csv"
+    if not path.exists():
+        return []
+    with open(path) as fh:
+        return list(csv.DictReader(fh))
+
+
+def cmd_run(args) -> None:
+    sets = {}
+    for item in args.set or []:
+        key, value = item.split("=", 1)
+        sets[key] = json.loads(value) if value[:1] in "0123456789-[{tf\"" else value
+    rows = args.only or (list(ALL) if args.extras else list(ROWS))
+    for row in rows:
+        rec = run_row(row, args.variant, args.mesh, args.duration, args.dt_factor, sets)
+        save_results(args.variant, [rec])
+        print(json.dumps(rec), flush=True)
+
+
+def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--mesh", type=float, default=20.0, help="R / l (001: 37.5)")
-    ap.add_argument("--duration", type=float, default=4.0, help="longest simulated time per run [s]")
-    ap.add_argument("--only", nargs="*", default=None, help="run only these names")
-    ap.add_argument("--figure-only", action="store_true", help="redraw table1.png from table.csv")
+    sub = ap.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run rows of one variant")
+    r.add_argument("--variant", required=True, help="name of the numerics variant (out/<variant>, results/<variant>.csv)")
+    r.add_argument("--mesh", type=float, default=37.5, help="R / l (001: 37.5)")
+    r.add_argument("--dt-factor", type=float, default=1.0, help="multiply every time-step limit")
+    r.add_argument("--duration", type=float, default=6.0, help="longest simulated time per run [s]")
+    r.add_argument("--set", nargs="*", help="extra [model.continuum] key=value")
+    r.add_argument("--only", nargs="*", help="rows to run")
+    r.add_argument("--extras", action="store_true", help="also the two runs reported beside")
+    sub.add_parser("table", help="table.md, table.csv and table1.png from results/")
     args = ap.parse_args()
-    if args.figure_only:
-        with open(HERE / "table.csv") as fh:
-            rows = [{k: (float(v) if k in ("rpm", "angle_deg", "table_i_deg") and v else (v or None)) for k, v in r.items()}
-                    for r in csv.DictReader(fh)]
-        write_figure(rows)
-        return
-    names = args.only or list(RUNS)
-    rows = []
-    for name in names:
-        row = run_one(name, args.mesh, args.duration)
-        rows.append(row)
-        print(json.dumps(row), flush=True)
-        write_table(rows, args.mesh)
-    write_figure(rows)
+    if args.command == "run":
+        cmd_run(args)
+    else:
+        from table1_report import write_report
+
+        write_report(HERE, TABLE_I, ROWS, EXTRAS, read_results, machine())
+
+
+def machine() -> str:
+    """The CPU model and core count, for the table's heading."""
+    import os
+
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{model}, {os.cpu_count()} cores, each run on one core"
+
 
 
 if __name__ == "__main__":
