@@ -55,6 +55,18 @@ def test_calibration_recovers_the_parameters_that_made_its_targets(tmp_path):
     assert (tmp_path / "figures" / "targets.png").is_file()
 
 
+def test_an_absolute_tolerance_stops_the_search_once_the_population_agrees_to_it(tmp_path):
+    """The same synthetic search with a tight relative tolerance: with absolute_tolerance 0 it runs
+    to max_generations unconverged; with an absolute chi^2 spread of 1 it stops earlier, converged,
+    at chi^2 within a few units of the truth's 0."""
+    tight = {"population": 6, "max_generations": 12, "seed": 2, "tolerance": 1e-12}
+    free = calibrate(spec(optimiser=tight), tmp_path / "free")
+    stopped = calibrate(spec(optimiser={**tight, "absolute_tolerance": 1.0}), tmp_path / "stopped")
+    assert not free.converged and free.generations == 12
+    assert stopped.converged and stopped.generations < free.generations
+    assert stopped.misfit < 5.0
+
+
 def test_a_measure_result_folder_can_be_the_target(tmp_path):
     folder = tmp_path / "photo"
     folder.mkdir()

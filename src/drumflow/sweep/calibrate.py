@@ -101,6 +101,9 @@ class Optimiser(_Strict):
     population: int = Field(12, ge=4, le=200)
     max_generations: int = Field(40, ge=1, le=10_000)
     tolerance: float = Field(1e-8, gt=0)
+    #: stop when the spread (standard deviation) of the population's chi^2 is at most
+    #: absolute_tolerance + tolerance |mean chi^2| (scipy's atol and tol)
+    absolute_tolerance: float = Field(0.0, ge=0)
     seed: int = 0
 
 
@@ -242,7 +245,8 @@ def calibrate(source: str | Path | dict, out: str | Path, scheduler: str | None 
 
         result = differential_evolution(
             _unused_objective, bounds, strategy="best1bin", popsize=spec.optimiser.population,
-            maxiter=spec.optimiser.max_generations, tol=spec.optimiser.tolerance, seed=spec.optimiser.seed,
+            maxiter=spec.optimiser.max_generations, tol=spec.optimiser.tolerance,
+            atol=spec.optimiser.absolute_tolerance, seed=spec.optimiser.seed,
             polish=False, updating="deferred", workers=batch_map, callback=record, init="latinhypercube",
         )
         best = np.asarray(result.x, dtype=float)
