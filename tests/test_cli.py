@@ -30,7 +30,7 @@ def _full_result_folder(out):
 
 
 def test_run_default_case_is_the_continuum_drum_and_writes_the_full_result_folder(tmp_path):
-    """`drumflow run` without a case: the continuum model on the 001 glass drum (coarse mesh)."""
+    """`drumflow run` without a case: the continuum model on the 001 glass drum, on 001's mesh."""
     out = tmp_path / "res"
     result = runner.invoke(app, ["run", "--out", str(out)])
     assert result.exit_code == 0, result.output
@@ -39,7 +39,8 @@ def test_run_default_case_is_the_continuum_drum_and_writes_the_full_result_folde
     assert metrics["froude"] == pytest.approx((10 * 2 * 3.141592653589793 / 60) ** 2 * 0.075 / 9.80665)
     assert 20.0 < metrics["angle_of_repose_deg"] < 45.0
     assert {"solid_fraction.png", "speed.png", "velocity_profile.png"} <= {p.name for p in (out / "figures").iterdir()}
-    assert "l/R = 0.0667" in (out / "log.txt").read_text() or "1/15" in (out / "log.txt").read_text()
+    log = (out / "log.txt").read_text()
+    assert "(1/37.5;" in log and "NOT 001's converged mesh" not in log
 
 
 def test_run_analytic_case_writes_the_full_result_folder(tmp_path):

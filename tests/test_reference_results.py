@@ -22,12 +22,15 @@ DATA = HERE / "data" / "reference"
 
 
 #: physics pins, written by hand and never re-recorded: the default case (continuum, mu(I), glass in
-#: 001's 75 mm drum at 10 rpm, l/R = 1/15, deterministic) rolls at 32.91 deg with a flowing depth of
-#: 14.4 mm (001 Table I: 33.7 deg for glass at 10 rpm). A change that moves them further than the
-#: tolerance is a change of the physics and says so where it changes these numbers.
-#: 001 Table I, dry glass at 10 rpm (the default case's drum, fill and speed), measured [deg]
+#: 001's 75 mm drum at 10 rpm, 001's mesh l/R = 1/37.5, deterministic) rolls with 001's theta_m (the
+#: largest local surface angle) of 33.66 deg, a mid-chord fit of 33.40 deg and a flowing depth of
+#: 13.6 mm (001 Table I: 33.7 deg for glass at 10 rpm, one of the three rows the end-wall friction
+#: is fitted on). A change that moves them further than the tolerance is a change of the physics and
+#: says so where it changes these numbers.
+#: 001 Table I, dry glass at 10 rpm (the default case's drum, fill and speed), measured theta_m [deg]
 TABLE_I_GLASS_10RPM_DEG = 33.7
-PHYSICS_PINS = {"default_continuum": {"angle_of_repose_deg": (32.91, 0.3), "flowing_depth_m": (0.0144, 0.001)}}
+PHYSICS_PINS = {"default_continuum": {"angle_of_repose_max_local_deg": (33.66, 0.3),
+                                      "angle_of_repose_deg": (33.40, 0.3), "flowing_depth_m": (0.0136, 0.001)}}
 
 
 def _expected(name):
@@ -41,7 +44,7 @@ def test_reference_case_metrics_are_unchanged(name, rtol, tmp_path):
     for key, (value, tolerance) in PHYSICS_PINS.get(name, {}).items():
         assert abs(metrics[key] - value) <= tolerance, f"{name}: {key} = {metrics[key]} (pinned {value} +- {tolerance})"
     if name == "default_continuum":  # the default case is a Table I row (glass, 10 rpm, fill 0.25): 33.7 deg measured
-        assert abs(metrics["angle_of_repose_deg"] - TABLE_I_GLASS_10RPM_DEG) <= 1.0
+        assert abs(metrics["angle_of_repose_max_local_deg"] - TABLE_I_GLASS_10RPM_DEG) <= 1.0
     assert_metrics_equal(comparable_metrics(metrics), _expected(name), rtol)
 
 

@@ -1,6 +1,6 @@
 """The cases whose results the layout refactor must not change, and how each one is run.
 
-``default_continuum``: the built-in default case (continuum, mu(I), l/R = 1/15) as ``drumflow run``
+``default_continuum``: the built-in default case (continuum, mu(I), l/R = 1/37.5) as ``drumflow run``
 runs it. ``table1_steel_coarse``: 001 Table I's steel row at 10 rpm on a coarse mesh (l/R = 1/10)
 for 0.6 s. ``analytic_default``: the default drum on the analytic model (regime, 001 scalings, 000's
 three-zone pattern). ``dem_small``: 300 spheres in a periodic slice for 0.05 s after settling, with

@@ -41,7 +41,7 @@ FITTED_ROWS: tuple[tuple[str, str, float], ...] = (("glass", "dry", 5.0), ("glas
 
 CALIBRATIONS: tuple[Calibration, ...] = (
     Calibration(
-        "model.continuum.end_wall_friction", 0.40, "-", "fitted",
+        "model.continuum.end_wall_friction", 0.36, "-", "fitted",
         "effective Coulomb coefficient mu_w K of the end walls (lateral-pressure coefficient K = 1: the "
         "wall-normal stress is the isotropic granular pressure); fitted on 001 Table I dry glass at 5, 10 "
         "and 20 rpm (theta_m, sigma = the table's scatter), l/R = 1/37.5, by `drumflow calibrate "
@@ -74,7 +74,7 @@ CALIBRATIONS: tuple[Calibration, ...] = (
     ),
     Calibration(
         "model.continuum.numerics.end_wall_slip_reg_m_s", 1e-4, "m/s", "convergence",
-        "u_reg of the end-wall friction: the default case's angle moves by +0.003 deg from 1e-4 to 1e-5 m/s",
+        "u_reg of the end-wall friction: the default case's angle moves by +0.002 deg from 1e-4 to 1e-5 m/s",
     ),
 )
 

@@ -142,7 +142,7 @@ class ContinuumNumerics(BaseModel):
     end_wall_slip_reg_m_s: float = Field(
         calibrated("model.continuum.numerics.end_wall_slip_reg_m_s"), gt=0, le=0.1,
         description="u_reg of the end-wall friction's u'/sqrt(|u'|^2 + u_reg^2) [m/s] (docs/models/continuum-walls.md: "
-        "the default case's angle moves by +0.003 deg from 1e-4 to 1e-5 and by -0.04 deg at 1e-3)",
+        "the default case's angle moves by +0.002 deg from 1e-4 to 1e-5 and by -0.045 deg at 1e-3)",
     )
     viscosity_max_pa_s: float | None = Field(
         None, gt=0, description="cap eta_max on the mu(I) and frictional viscosities [Pa s]; default: none"

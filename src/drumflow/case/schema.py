@@ -385,15 +385,14 @@ def load_case_text(text: str, source: str = "<text>") -> Case:
 
 
 #: The built-in default case (``drumflow run`` without a case file): the 75 mm glass-bead drum of
-#: 001 at 10 rpm, fill 0.25, dry, on the continuum model with a coarse mesh (l/R = 1/15 instead of
-#: 001's converged 1/37.5, so that it finishes in about a minute), stopped half a second after the
-#: surface angle and kinetic energy become steady. A case FILE without ``[model]`` runs the
-#: analytic model (the schema's default kind).
+#: 001 at 10 rpm, fill 0.25, dry, on the continuum model on 001's mesh l/R = 1/37.5 (the model's
+#: default; one of the three Table I rows the end-wall friction is fitted on), stopped half a second
+#: after the surface angle and kinetic energy become steady. A case FILE without ``[model]`` runs
+#: the analytic model (the schema's default kind).
 DEFAULT_CASE: dict = {
     "model": {
         "kind": "continuum",
-        "continuum": {"cell_size_over_radius": 1.0 / 15.0, "duration_s": 4.0, "stop_at_steady": True,
-                      "steady_settle_s": 0.5},
+        "continuum": {"duration_s": 4.0, "stop_at_steady": True, "steady_settle_s": 0.5},
     },
 }
 
