@@ -78,7 +78,6 @@ def _centre_line_fluxes(directory, t0: float, omega: float):
     return down, expected, 0.5 * omega * L * L, z0 - c.surface_depth
 
 
-@pytest.mark.slow
 def test_down_slope_flux_equals_the_rigid_passive_bed_flux(tmp_path):
     """10 rpm, half fill: down-slope flux = (phi_p/phi_b) omega (R^2 - r0^2)/2 within 5 %."""
     case, out = _steady_run(tmp_path, 10.0)

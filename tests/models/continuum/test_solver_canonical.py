@@ -137,7 +137,6 @@ def test_bagnold_profile_is_steady():
     assert abs(S.state.phi[-1, 0] - phi_b) < 1e-2
 
 
-@pytest.mark.slow
 def test_incline_flow_converges_to_bagnold():
     """Started at 0.8 of the analytic profile, after 0.4 s the profile is Bagnold's within 7 % in
     every cell (the cell at the base, first order at the wall, is the worst) and within 3 % at the
@@ -182,7 +181,6 @@ def test_full_drum_spins_up_to_solid_body_rotation():
     assert S.state.phi.max() <= S.phi_max + 1e-13
 
 
-@pytest.mark.slow
 def test_full_drum_with_gravity_turns_as_a_solid_body():
     """Fill 1 with gravity, bed in hydrostatic equilibrium, wall at 10 rpm from rest: after 0.5 s the
     solids are within 1 % of omega x r, the fluid within 4 %."""
@@ -217,7 +215,6 @@ def _surface_angle_deg(S):
     return math.degrees(math.atan(np.polyfit(xs[mid], ys[mid], 1)[0]))
 
 
-@pytest.mark.slow
 def test_first_drum_run_rolls_and_conserves_mass():
     """001 drum (R = 75 mm), dry glass, 10 rpm, 25 % fill, l/R = 1/10, the model's default mu(I)
     closures (eq11_shear, dilatancy_phi_c = phi_max, E_r = 0.05 Pa; no drum length: no end-wall

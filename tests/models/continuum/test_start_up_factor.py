@@ -17,7 +17,6 @@ import pytest
 from drumflow import api
 from drumflow.case import build_case
 
-pytestmark = pytest.mark.slow
 
 
 def _run(tmp_path, name, **over):

@@ -21,14 +21,19 @@ import pytest
 from drumflow.case import build_case
 from drumflow.models.continuum.model import build_solver, initial_bed, settings_of, surface_line
 
-pytestmark = pytest.mark.slow
+
+#: the end-wall friction of these runs, fixed so that the measured numbers above do not move with
+#: the calibrated default (0.36 from drumflow.case.calibration; at 0.36 the bed is still settling
+#: at 2.5 s, by 2e-5 m/s a step at factor 4)
+END_WALL_FRICTION = 0.4
 
 
 @functools.lru_cache(maxsize=None)
 def _rolling(factor: float, relaxation: float | None):
     """(angle [deg], largest step-to-step velocity change of a packed cell [m/s], mean correlation
     of consecutive changes) of the 20 rpm bed at 2.5 s; ``relaxation`` None: the default tau."""
-    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "numerics": {"acoustic_courant_implicit": factor}}
+    cont = {"cell_size_over_radius": 1 / 37.5, "progress": False, "end_wall_friction": END_WALL_FRICTION,
+            "numerics": {"acoustic_courant_implicit": factor}}
     if relaxation is not None:
         cont["numerics"]["shear_pressure_relaxation_time_s"] = relaxation
     case = build_case({"model": {"kind": "continuum", "continuum": cont}, "operation": {"speed_rpm": 20.0}})

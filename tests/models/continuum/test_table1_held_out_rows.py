@@ -1,0 +1,33 @@
+"""Two rows of 001 Table I that no calibration was fitted on, at the case defaults on 001's mesh
+(l/R = 1/37.5): the model's theta_m (001's definition, the largest local surface angle) lands within
+1 deg of what 001 measured. ``validation/continuum_table1/`` runs all 18 rows; these two are its
+guard in the default test run: a dry material other than the fitted glass, and a submerged row
+(the fluid coupling the dry fit does not see). Each run is 20-30 s on one core."""
+
+from __future__ import annotations
+
+import pytest
+
+from drumflow import api
+from drumflow.case import build_case
+from drumflow.case.calibration import FITTED_ROWS
+
+#: 001 Table I theta_m [deg]: (material, fluid, rpm) -> measured angle
+HELD_OUT_ROWS = {("steel", "air", 10.0): 30.8, ("glass", "water", 10.0): 36.0}
+
+
+@pytest.mark.parametrize("material, fluid, rpm", list(HELD_OUT_ROWS))
+def test_a_held_out_table_i_row_lands_within_one_degree_of_001(material, fluid, rpm, tmp_path):
+    condition = "dry" if fluid == "air" else "submerged"
+    assert (material, condition, rpm) not in FITTED_ROWS
+    case = build_case({
+        "material": {"name": material}, "fluid": {"name": fluid},
+        "operation": {"speed_rpm": rpm, "fill": 0.25},
+        "model": {"kind": "continuum", "continuum": {"duration_s": 4.0, "stop_at_steady": True,
+                                                     "steady_settle_s": 0.5, "progress": False}},
+        "output": {"directory": str(tmp_path / "res"), "figures": False},
+    })
+    metrics = api.run(case).metrics
+    assert metrics["steady_state_reached"]
+    measured = HELD_OUT_ROWS[(material, fluid, rpm)]
+    assert abs(metrics["angle_of_repose_max_local_deg"] - measured) <= 1.0, metrics["angle_of_repose_max_local_deg"]
