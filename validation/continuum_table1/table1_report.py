@@ -140,14 +140,16 @@ def _figure(path: Path, out_rows: list[dict], stats: dict) -> None:
     import matplotlib.pyplot as plt
 
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.6))
-    style = {"fitted": ("s", "C1"), "held out": ("o", "C0"), "beside": ("v", "C3")}
-    for role, (marker, colour) in style.items():
-        rs = [r for r in out_rows if r["role"] == role and math.isfinite(r["theta_m_deg"])]
+    style = {("fitted", "dry"): ("s", "C1", "C1"), ("held out", "dry"): ("o", "C0", "C0"),
+             ("held out", "submerged"): ("o", "C0", "white"), ("beside", "dry"): ("v", "C3", "C3")}
+    for (role, condition), (marker, colour, face) in style.items():
+        rs = [r for r in out_rows if r["role"] == role and f"_{condition}_" in r["row"] and math.isfinite(r["theta_m_deg"])]
         if rs:
             a1.errorbar([r["table_i_deg"] for r in rs], [r["theta_m_deg"] for r in rs],
                         xerr=[r["table_i_sigma_deg"] for r in rs], yerr=[r["frame_std_deg"] for r in rs],
-                        fmt=marker, color=colour, capsize=2, label=role)
-    lo, hi = 22, 52
+                        fmt=marker, color=colour, markerfacecolor=face, capsize=2, label=f"{role}, {condition}")
+    finite = [r["theta_m_deg"] for r in out_rows if math.isfinite(r["theta_m_deg"])]
+    lo, hi = 22, max(52, math.ceil(max(finite, default=50) + 2))
     a1.plot([lo, hi], [lo, hi], "k-", lw=0.8)
     a1.fill_between([lo, hi], [lo - 1, hi - 1], [lo + 1, hi + 1], color="0.85", label="±1 deg")
     a1.set_xlim(lo, hi)
