@@ -35,7 +35,7 @@ def draw_field(path, dpi, field, label, cmap, *, x, y, phi, upar, R, threshold, 
     ax.set_aspect("equal")
     ax.set_xlabel("x [mm]")
     ax.set_ylabel("y [mm]")
-    ax.set_title(f"continuum, mean over t >= {avg_from:.3g} s; surface angle {angle:.1f} deg")
+    ax.set_title(f"continuum, mean over t >= {avg_from:.3g} s; mid-chord surface angle {angle:.1f} deg")
     save_figure(fig, path, dpi)
 
 

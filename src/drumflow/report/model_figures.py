@@ -30,12 +30,19 @@ def _time_series(path: Path, dpi: int, data: dict, measurement) -> None:
                                  data["averaged_from_s"], data["steady"])
 
 
+def _measured_angle(data: dict, measurement) -> float:
+    """The angle a continuum figure names: the measurement's mid-chord fit (the metrics' one) when
+    the run was measured, the model's own surface line otherwise."""
+    surf = getattr(measurement, "surface", None)
+    return float(surf.angle_fit_deg) if surf is not None else data["angle"]
+
+
 def _field(path: Path, dpi: int, data: dict, measurement) -> None:
-    continuum_figures.draw_field(path, dpi, **data)
+    continuum_figures.draw_field(path, dpi, **{**data, "angle": _measured_angle(data, measurement)})
 
 
 def _profile(path: Path, dpi: int, data: dict, measurement) -> None:
-    continuum_figures.draw_profile(path, dpi, data["prof"], data["omega"], data["angle"])
+    continuum_figures.draw_profile(path, dpi, data["prof"], data["omega"], _measured_angle(data, measurement))
 
 
 def _regime_map(path: Path, dpi: int, data: dict, measurement) -> None:
