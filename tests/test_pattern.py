@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.integrate import quad
 
@@ -311,6 +311,9 @@ def test_seed_patterns_tile_the_bed(seed_patterns):
     depth_frac=st.floats(0.02, 0.2),
 )
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+# A at the top end of CD on the wall (no stream) with a thick layer: the layer base grazed the wall
+# next to C and left the wall polygon there, and zone III took the whole bed
+@example(kappa=0.40625, psi=0.125, theta_deg=34.0, lift=0.0, depth_frac=0.1875)
 def test_pattern_invariants(kappa, psi, theta_deg, lift, depth_frac):
     # zones tile the bed (kappa pi R^2) for any valid combination; A is where all sliding lines start
     theta = math.radians(theta_deg)

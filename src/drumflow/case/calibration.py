@@ -1,8 +1,8 @@
 """The calibrations of the continuum model: every default value of ``[model.continuum]`` that is
 neither a measured property nor a value printed by a source, declared once, with what it was
 chosen or fitted on and how to redo it. The case schema (:mod:`drumflow.case.continuum`) takes its
-defaults from here, the model documentation (``docs/models/continuum.md``, "Calibrations") and
-``validation/continuum_table1/`` report them.
+defaults from here; ``docs/models/continuum-calibration.md`` and ``validation/continuum_table1/``
+report them.
 
 Kinds:
 

@@ -6,6 +6,7 @@ import math
 import numpy as np
 import pytest
 
+from drumflow.case.calibration import calibrated
 from drumflow.models.continuum import ContinuumSettings, build_closures
 from drumflow.models.continuum.closures.end_walls import CoulombEndWalls, NoEndWalls
 from drumflow.case.materials import get_fluid, get_material
@@ -36,10 +37,12 @@ def test_regularised_force_vanishes_with_the_relative_velocity():
         assert -fx == pytest.approx(full * u / math.sqrt(u * u + 1e-6), rel=1e-12)
 
 
-def test_settings_build_the_end_walls_from_the_material_and_the_drum_length():
+def test_settings_build_the_end_walls_from_the_calibration_and_the_drum_length():
+    """The default friction is the declared calibration (fitted on Table I), not the material's
+    particle-wall friction of the DEM; the length is the drum's."""
     cs = build_closures(ContinuumSettings(), GLASS, AIR, drum_length_m=0.03)
     assert isinstance(cs.end_walls, CoulombEndWalls)
-    assert (cs.end_walls.friction, cs.end_walls.length) == (GLASS.wall_friction, 0.03)
+    assert (cs.end_walls.friction, cs.end_walls.length) == (calibrated("model.continuum.end_wall_friction"), 0.03)
     cs = build_closures(ContinuumSettings(end_wall_friction=0.25), GLASS, AIR, drum_length_m=0.05)
     assert (cs.end_walls.friction, cs.end_walls.length) == (0.25, 0.05)
     assert isinstance(build_closures(ContinuumSettings(end_walls="none"), GLASS, AIR, drum_length_m=0.03).end_walls,

@@ -303,6 +303,9 @@ class ContinuumModel:
     def advance(self, until_time_s: float, until_step: int) -> None:
         """One step, shortened to land on ``until_time_s`` when it would pass it."""
         solver = self.solver
+        # the guards count what the steps do: counts of diagnostic refreshes since the last step
+        # (a snapshot's, a resume's) are dropped, so that a resumed run counts what the whole one does
+        solver.take_guard_counts()
         solver.refresh()
         dt = solver.time_step()
         left = until_time_s - solver.state.time

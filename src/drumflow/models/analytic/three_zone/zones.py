@@ -108,10 +108,15 @@ def layer_base_xy(
         s_base = np.unique(np.concatenate([s_base, sp]))
         h_base = np.interp(s_base, sp, hp)
     # the layer cannot be deeper than the bed below CD: keep its base just inside the wall, also
-    # inside the wall polygon, whose chords lie up to a sagitta R (1 - cos(step/2)) inside the circle
+    # inside the wall polygon, whose chords lie up to a sagitta R (1 - cos(step/2)) inside the circle.
+    # That clearance is radial; along n_in it is 5 sagittas over the cosine between n_in and the
+    # wall's normal where n_in meets the wall (a base that grazes the wall next to C or D, where
+    # CD itself meets the wall, would otherwise leave the wall polygon there)
     room = np.clip(np.sqrt(np.clip(R * R - s_base * s_base, 0.0, None)) - sf.c, 0.0, None)
     sagitta = R * (1.0 - math.cos(0.5 * ARC_STEP_RAD))
-    h_base = np.clip(np.minimum(h_base, np.minimum(LAYER_ROOM_FRACTION * room, room - 5.0 * sagitta)), 0.0, None)
+    wall_cos = np.clip((sf.c + room) / R, 1e-6, 1.0)  # n_in . (wall point / R)
+    guard = 5.0 * sagitta / wall_cos
+    h_base = np.clip(np.minimum(h_base, np.minimum(LAYER_ROOM_FRACTION * room, room - guard)), 0.0, None)
     base_xy = (sf.c + h_base)[:, None] * sf.n_in[None, :] + s_base[:, None] * sf.tau[None, :]
     base_xy[0] = sf.C
     base_xy[-1] = sf.D
