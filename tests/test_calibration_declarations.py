@@ -28,8 +28,7 @@ def _schema_default(key: str):
 def test_every_calibrated_default_of_the_schema_is_its_declared_value():
     assert len({c.key for c in CALIBRATIONS}) == len(CALIBRATIONS)
     for c in CALIBRATIONS:
-        assert _schema_default(c.key) == c.value, c.key
-        assert calibrated(c.key) == c.value
+        assert _schema_default(c.key) == calibrated(c.key) == c.value, c.key
 
 
 def test_the_calibration_page_lists_every_declared_key_with_its_value():

@@ -18,6 +18,8 @@ sys.path.insert(0, str(HERE / "reference"))
 
 from reference_cases import assert_metrics_equal, comparable_metrics, run_reference  # noqa: E402
 
+from drumflow.models.analytic.scaling import table_i_entry  # noqa: E402
+
 DATA = HERE / "data" / "reference"
 
 
@@ -28,7 +30,7 @@ DATA = HERE / "data" / "reference"
 #: is fitted on). A change that moves them further than the tolerance is a change of the physics and
 #: says so where it changes these numbers.
 #: 001 Table I, dry glass at 10 rpm (the default case's drum, fill and speed), measured theta_m [deg]
-TABLE_I_GLASS_10RPM_DEG = 33.7
+TABLE_I_GLASS_10RPM_DEG = table_i_entry("glass", "dry", 10.0).angle_of_repose_deg
 PHYSICS_PINS = {"default_continuum": {"angle_of_repose_max_local_deg": (33.66, 0.3),
                                       "angle_of_repose_deg": (33.40, 0.3), "flowing_depth_m": (0.0136, 0.001)}}
 

@@ -18,6 +18,7 @@ from drumflow.models.analytic.scaling import (
     half_chord_m,
     inertial_number_from_angle,
     segment_half_angle_rad,
+    table_i_entry,
     table_i_fit,
     theta_ave_rad,
 )
@@ -174,3 +175,14 @@ def test_flowing_depth_rejects_an_angle_outside_the_mu_i_range():
     with pytest.raises(ValueError, match="angle"):
         inertial_number_from_angle(math.radians(20.0), 0.38, 0.64)
     assert inertial_number_from_angle(math.atan(0.51), 0.38, 0.64) == pytest.approx(0.279)
+
+
+def test_a_table_i_row_is_found_by_material_condition_and_speed_with_its_printed_scatter():
+    # 001 Table I: dry glass at 10 rpm, 33.7 deg +- 3.8 %; steel in water at 20 rpm, 35.6 deg +- 4.5 %
+    glass = table_i_entry("glass", "dry", 10)
+    assert (glass.angle_of_repose_deg, glass.scatter_pct, glass.fluid) == (33.7, 3.8, "air")
+    assert glass.scatter_deg == pytest.approx(33.7 * 0.038, rel=1e-12)
+    steel = table_i_entry("steel", "submerged", 20.0)
+    assert (steel.angle_of_repose_deg, steel.scatter_pct, steel.fluid) == (35.6, 4.5, "water")
+    with pytest.raises(KeyError, match="no row"):
+        table_i_entry("glass", "dry", 15.0)

@@ -36,22 +36,15 @@ import platform
 import time
 from pathlib import Path
 
+from drumflow.models.analytic.scaling import CHEN2024_TABLE_I, table_i_entry
+
 HERE = Path(__file__).resolve().parent
 RESULTS = HERE / "results"
 
-#: 001 Table I, theta_m [deg]: (material, condition) -> {rpm: angle}
-TABLE_I = {
-    ("pom", "dry"): {5: 32.3, 10: 35.2, 20: 41.3},
-    ("pom", "submerged"): {5: 34.4, 10: 40.7, 20: 49.9},
-    ("glass", "dry"): {5: 31.3, 10: 33.7, 20: 39.1},
-    ("glass", "submerged"): {5: 31.0, 10: 36.0, 20: 42.6},
-    ("steel", "dry"): {5: 28.6, 10: 30.8, 20: 35.9},
-    ("steel", "submerged"): {5: 26.9, 10: 30.4, 20: 35.6},
-}
-FLUID = {"dry": "air", "submerged": "water"}
-
-#: row name -> (material, condition, rpm, extra [model.continuum] settings)
-ROWS = {f"{m}_{c}_{rpm}": (m, c, float(rpm), {}) for (m, c), by in TABLE_I.items() for rpm in by}
+#: row name -> (material, condition, rpm, extra [model.continuum] settings): the 18 rows of 001
+#: Table I (drumflow.models.analytic.scaling.CHEN2024_TABLE_I)
+ROWS = {f"{e.material}_{e.condition}_{e.rotation_speed_rpm:g}": (e.material, e.condition, e.rotation_speed_rpm, {})
+        for e in CHEN2024_TABLE_I}
 EXTRAS = {
     "glass_dry_10_no_end_walls": ("glass", "dry", 10.0, {"end_walls": "none"}),
     "glass_dry_10_kinetic_theory": ("glass", "dry", 10.0, {"solid_stress": "kinetic_theory", "frictional": "schaeffer"}),
@@ -84,7 +77,7 @@ def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: di
         cont["numerics"] = {**num, **numerics}
     return {
         "material": {"name": material},
-        "fluid": {"name": FLUID[condition]},
+        "fluid": {"name": table_i_entry(material, condition, rpm).fluid},
         "operation": {"speed_rpm": rpm, "fill": 0.25},
         "model": {"kind": "continuum", "continuum": cont},
         "output": {"directory": str(out)},
@@ -128,7 +121,8 @@ def run_row(row: str, variant: str, mesh: float, duration: float, dt_factor: flo
     material, condition, rpm, _ = ALL[row]
     folder = HERE / "out" / variant / row
     rec = {"row": row, "variant": variant, "material": material, "condition": condition, "rpm": rpm,
-           "table_i_deg": TABLE_I[(material, condition)][int(rpm)], "mesh": mesh, "dt_factor": dt_factor,
+           "table_i_deg": table_i_entry(material, condition, rpm).angle_of_repose_deg, "mesh": mesh,
+           "dt_factor": dt_factor,
            "sets": json.dumps(sets, sort_keys=True)}
     if not (folder / "metrics.json").exists():
         t0 = time.time()
@@ -213,7 +207,7 @@ def main() -> None:
     else:
         from table1_report import write_report
 
-        write_report(HERE, TABLE_I, ROWS, EXTRAS, read_results, machine())
+        write_report(HERE, ROWS, EXTRAS, read_results, machine())
 
 
 def machine() -> str:

@@ -14,15 +14,6 @@ import json
 import math
 from pathlib import Path
 
-#: 001 Table I scatter (+- % of the angle, the largest standard deviation of five repeats)
-TABLE_I_SCATTER_PCT = {
-    ("pom", "dry"): {5: 2.0, 10: 1.8, 20: 1.6},
-    ("pom", "submerged"): {5: 3.1, 10: 3.2, 20: 3.4},
-    ("glass", "dry"): {5: 3.9, 10: 3.8, 20: 3.2},
-    ("glass", "submerged"): {5: 3.5, 10: 3.2, 20: 3.5},
-    ("steel", "dry"): {5: 2.7, 10: 2.5, 20: 3.1},
-    ("steel", "submerged"): {5: 4.6, 10: 4.1, 20: 4.5},
-}
 MAIN = "mesh37.5"
 BESIDE = {"mesh15": "l/R 1/15", "mesh37.5_dt0.5": "dt/2", "mesh50": "l/R 1/50"}
 
@@ -44,8 +35,9 @@ def summary(errors: list[float]) -> tuple[float, float, int]:
     return (sum(e) / len(e), max(e), len(e)) if e else (math.nan, math.nan, 0)
 
 
-def write_report(here: Path, table_i: dict, rows: dict, extras: dict, read_results, machine: str) -> dict:
+def write_report(here: Path, rows: dict, extras: dict, read_results, machine: str) -> dict:
     from drumflow.case.calibration import FITTED_ROWS
+    from drumflow.models.analytic.scaling import table_i_entry
 
     variants = {v: {r["row"]: r for r in read_results(v)} for v in [MAIN, *BESIDE]}
     main = variants[MAIN]
@@ -55,12 +47,12 @@ def write_report(here: Path, table_i: dict, rows: dict, extras: dict, read_resul
         r = main.get(name)
         if r is None:
             continue
-        material, condition, rpm = r["material"], r["condition"], int(float(r["rpm"]))
-        ref = table_i[(material, condition)][rpm]
+        entry = table_i_entry(r["material"], r["condition"], float(r["rpm"]))
+        ref = entry.angle_of_repose_deg
         theta = _num(r.get("theta_m_deg"))
         fit = _num(r.get("fit_deg"))
         rec = {"row": name, "role": "fitted" if name in fitted else ("beside" if name in extras else "held out"),
-               "table_i_deg": ref, "table_i_sigma_deg": ref * TABLE_I_SCATTER_PCT[(material, condition)][rpm] / 100,
+               "table_i_deg": ref, "table_i_sigma_deg": entry.scatter_deg,
                "theta_m_deg": theta, "theta_m_error_deg": theta - ref, "fit_deg": fit, "fit_error_deg": fit - ref,
                "frame_std_deg": _num(r.get("frame_std_deg")), "flowing_depth_mm": _num(r.get("flowing_depth_mm")),
                "regime": r.get("regime", ""), "steady": r.get("steady", ""), "simulated_s": _num(r.get("simulated_s")),

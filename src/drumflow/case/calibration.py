@@ -86,9 +86,4 @@ def calibrated(key: str) -> float:
     return _BY_KEY[key].value
 
 
-def calibration(key: str) -> Calibration:
-    """The declaration of the calibrated case key ``key``."""
-    return _BY_KEY[key]
-
-
-__all__ = ["CALIBRATIONS", "Calibration", "FITTED_ROWS", "calibrated", "calibration"]
+__all__ = ["CALIBRATIONS", "Calibration", "FITTED_ROWS", "calibrated"]

@@ -11,17 +11,18 @@ import pytest
 from drumflow import api
 from drumflow.case import build_case
 from drumflow.case.calibration import FITTED_ROWS
+from drumflow.models.analytic.scaling import table_i_entry
 
-#: 001 Table I theta_m [deg]: (material, fluid, rpm) -> measured angle
-HELD_OUT_ROWS = {("steel", "air", 10.0): 30.8, ("glass", "water", 10.0): 36.0}
+#: (material, condition, rpm) of the two held-out rows
+HELD_OUT_ROWS = (("steel", "dry", 10.0), ("glass", "submerged", 10.0))
 
 
-@pytest.mark.parametrize("material, fluid, rpm", list(HELD_OUT_ROWS))
-def test_a_held_out_table_i_row_lands_within_one_degree_of_001(material, fluid, rpm, tmp_path):
-    condition = "dry" if fluid == "air" else "submerged"
+@pytest.mark.parametrize("material, condition, rpm", HELD_OUT_ROWS)
+def test_a_held_out_table_i_row_lands_within_one_degree_of_001(material, condition, rpm, tmp_path):
     assert (material, condition, rpm) not in FITTED_ROWS
+    row = table_i_entry(material, condition, rpm)
     case = build_case({
-        "material": {"name": material}, "fluid": {"name": fluid},
+        "material": {"name": material}, "fluid": {"name": row.fluid},
         "operation": {"speed_rpm": rpm, "fill": 0.25},
         "model": {"kind": "continuum", "continuum": {"duration_s": 4.0, "stop_at_steady": True,
                                                      "steady_settle_s": 0.5, "progress": False}},
@@ -29,5 +30,5 @@ def test_a_held_out_table_i_row_lands_within_one_degree_of_001(material, fluid, 
     })
     metrics = api.run(case).metrics
     assert metrics["steady_state_reached"]
-    measured = HELD_OUT_ROWS[(material, fluid, rpm)]
-    assert abs(metrics["angle_of_repose_max_local_deg"] - measured) <= 1.0, metrics["angle_of_repose_max_local_deg"]
+    assert abs(metrics["angle_of_repose_max_local_deg"] - row.angle_of_repose_deg) <= 1.0, \
+        metrics["angle_of_repose_max_local_deg"]

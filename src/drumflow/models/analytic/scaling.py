@@ -115,8 +115,8 @@ class TableIEntry:
     """One measured dynamic angle of repose of 001 Table I, with the properties of its case.
 
     ``angle_of_repose_deg`` is 001's theta_m (the maximum angle of the free surface, averaged over
-    five runs). Densities, friction and diameter come from :mod:`drumflow.case.materials` (001 sec. II
-    and Table III); the drum radius is 75 mm.
+    five runs), ``scatter_pct`` the +-% Table I prints beside it. Densities, friction and diameter
+    come from :mod:`drumflow.case.materials` (001 sec. II and Table III); the drum radius is 75 mm.
     """
 
     material: str
@@ -130,7 +130,13 @@ class TableIEntry:
     fluid_viscosity_pa_s: float
     mu_s: float
     mu_d: float
+    scatter_pct: float
     radius_m: float = CHEN2024_DRUM_RADIUS_M
+
+    @property
+    def scatter_deg(self) -> float:
+        """Table I's scatter of the angle [deg]."""
+        return self.angle_of_repose_deg * self.scatter_pct / 100.0
 
     @property
     def omega_rad_s(self) -> float:
@@ -161,11 +167,17 @@ class TableIEntry:
         )
 
 
-# 001 Table I, angles in degrees as printed (their +-% scatter omitted): material -> condition -> (5, 10, 20 rpm).
+# 001 Table I, angles in degrees as printed: material -> condition -> (5, 10, 20 rpm); and the
+# +-% scatter printed beside each angle.
 _TABLE_I_DEG = {
     "pom": {"dry": (32.3, 35.2, 41.3), "submerged": (34.4, 40.7, 49.9)},
     "glass": {"dry": (31.3, 33.7, 39.1), "submerged": (31.0, 36.0, 42.6)},
     "steel": {"dry": (28.6, 30.8, 35.9), "submerged": (26.9, 30.4, 35.6)},
+}
+_TABLE_I_SCATTER_PCT = {
+    "pom": {"dry": (2.0, 1.8, 1.6), "submerged": (3.1, 3.2, 3.4)},
+    "glass": {"dry": (3.9, 3.8, 3.2), "submerged": (3.5, 3.2, 3.5)},
+    "steel": {"dry": (2.7, 2.5, 3.1), "submerged": (4.6, 4.1, 4.5)},
 }
 _TABLE_I_RPM = (5.0, 10.0, 20.0)
 _CONDITION_FLUID = {"dry": "air", "submerged": "water"}
@@ -177,7 +189,8 @@ def _build_table_i() -> tuple[TableIEntry, ...]:
         material = get_material(material_name)
         for condition, angles in by_condition.items():
             fluid = get_fluid(_CONDITION_FLUID[condition])
-            for rpm, angle in zip(_TABLE_I_RPM, angles):
+            scatters = _TABLE_I_SCATTER_PCT[material_name][condition]
+            for rpm, angle, scatter in zip(_TABLE_I_RPM, angles, scatters):
                 rows.append(
                     TableIEntry(
                         material=material_name,
@@ -191,6 +204,7 @@ def _build_table_i() -> tuple[TableIEntry, ...]:
                         fluid_viscosity_pa_s=fluid.viscosity_pa_s,
                         mu_s=material.mu_s,
                         mu_d=material.mu_d,
+                        scatter_pct=scatter,
                     )
                 )
     return tuple(rows)
@@ -198,6 +212,15 @@ def _build_table_i() -> tuple[TableIEntry, ...]:
 
 #: 001 Table I: 18 measured dynamic angles of repose (3 materials x dry/submerged x 5/10/20 rpm).
 CHEN2024_TABLE_I: tuple[TableIEntry, ...] = _build_table_i()
+
+
+def table_i_entry(material: str, condition: str, rotation_speed_rpm: float) -> TableIEntry:
+    """The Table I row of ``material`` ("pom", "glass", "steel"), ``condition`` ("dry",
+    "submerged") and speed (5, 10 or 20 rpm)."""
+    for entry in CHEN2024_TABLE_I:
+        if (entry.material, entry.condition, entry.rotation_speed_rpm) == (material, condition, float(rotation_speed_rpm)):
+            return entry
+    raise KeyError(f"001 Table I has no row ({material!r}, {condition!r}, {rotation_speed_rpm!r} rpm)")
 
 
 @dataclass(frozen=True)
@@ -484,6 +507,7 @@ __all__ = [
     "half_chord_m",
     "inertial_number_from_angle",
     "segment_half_angle_rad",
+    "table_i_entry",
     "table_i_fit",
     "theta_ave_rad",
 ]
