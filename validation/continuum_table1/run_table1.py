@@ -13,7 +13,7 @@ defaults -- the calibrated values of ``drumflow.case.calibration`` included -- a
     python validation/continuum_table1/run_table1.py run --variant mesh50 --mesh 50
     python validation/continuum_table1/run_table1.py table        # table.md, table.csv, table1.png
 
-``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting
+``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting (``fluid.key=value`` a ``[fluid]`` one)
 (``numerics.key=value`` one of its numerics table); a row
 whose ``metrics.json`` exists is read, not rerun. ``--dt-factor f`` multiplies every time-step
 limit (the Courant number, the acoustic Courant numbers of the implicit solid pressure and of the
@@ -60,7 +60,8 @@ def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: di
             "steady_settle_s": 1.0, "progress": False}
     cont.update(extra)
     numerics = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("numerics.")}
-    cont.update({k: v for k, v in sets.items() if not k.startswith("numerics.")})
+    cont.update({k: v for k, v in sets.items() if not k.startswith(("numerics.", "fluid."))})
+    fluid = {k.split(".", 1)[1]: v for k, v in sets.items() if k.startswith("fluid.")}
     if numerics:
         cont["numerics"] = numerics
     if dt_factor != 1.0:
@@ -69,7 +70,7 @@ def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: di
         base = ContinuumNumerics()
         stress = cont.get("solid_stress", "mu_i")
         num = {}
-        for key in ("courant", "max_time_step_s", "acoustic_courant_implicit", "acoustic_courant_start_up"):
+        for key in ("courant", "max_time_step_s", "acoustic_courant_implicit"):
             value = getattr(base, key)
             if value is None:
                 value = CLOSURE_DEFAULTS[key].get(stress, CLOSURE_DEFAULTS[key]["mu_i"])
@@ -77,7 +78,7 @@ def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: di
         cont["numerics"] = {**num, **numerics}
     return {
         "material": {"name": material},
-        "fluid": {"name": table_i_entry(material, condition, rpm).fluid},
+        "fluid": {"name": table_i_entry(material, condition, rpm).fluid, **fluid},
         "operation": {"speed_rpm": rpm, "fill": 0.25},
         "model": {"kind": "continuum", "continuum": cont},
         "output": {"directory": str(out)},

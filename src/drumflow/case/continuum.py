@@ -6,7 +6,7 @@ the mesh, the simulated time and output, the initial bed, and the run control (p
 checkpoints, steady-state detection, guards). ``[model.continuum.numerics]``
 (:class:`ContinuumNumerics`) holds how the equations are advanced and regularised -- the Courant
 numbers, the time-step limit, the implicit or explicit coupling of the solid pressure, the
-start-up factor, the Picard count, the stress solve, the cut-cell merge threshold and the
+Picard iterations of the implicit pressure and their tolerance, the stress solve, the cut-cell merge threshold and the
 regularisations of the viscosities -- choices that leave a converged steady state unchanged; most
 users never set them. A numerics key written in ``[model.continuum]`` itself is refused with the
 table it belongs to.
@@ -59,9 +59,7 @@ COARSEST_CELL_SIZE_OVER_RADIUS = 1.0 / 8.0
 CLOSURE_DEFAULTS: dict[str, dict[str, float]] = {
     "max_time_step_s": {"kinetic_theory": 2.5e-3, "mu_i": 2e-3},        # dt_max [s]
     "acoustic_courant_implicit": {"kinetic_theory": 6.0, "mu_i": 8.0},  # c dt/h of the implicit solid pressure
-    "acoustic_courant_start_up": {"kinetic_theory": 4.0, "mu_i": 8.0},  # the same during the first start_up_s
     "cut_cell_merge_alpha": {"kinetic_theory": 0.01, "mu_i": 0.0},      # cut cells below this share a neighbour's phi
-    "implicit_pressure_iterations": {"kinetic_theory": 2, "mu_i": 1},   # Picard solves of the implicit pressure
 }
 
 DragName = Literal[closure_names("drag")]
@@ -73,7 +71,7 @@ EndWallsName = Literal[closure_names("end_walls")]
 
 class ContinuumNumerics(BaseModel):
     """How the continuum equations are advanced and regularised (``[model.continuum.numerics]``):
-    time-step limits and Courant numbers, the solid-pressure coupling and its start-up, Picard
+    time-step limits and Courant numbers, the solid-pressure coupling, Picard
     iterations, the stress solve, cut-cell merging, the regularisations of the viscosities. Keys
     left absent take their solid-stress closure's default (the one table ``CLOSURE_DEFAULTS`` of
     drumflow.case.continuum)."""
@@ -94,26 +92,23 @@ class ContinuumNumerics(BaseModel):
     )
     acoustic_courant_implicit: float | None = Field(
         None, gt=0, le=8,
-        description="largest c dt/h of the solid-pressure waves with the implicit coupling, after the start-up; "
+        description="largest c dt/h of the solid-pressure waves with the implicit coupling; "
         "default 6 with kinetic_theory (its rolling beds keep their angles within 0.07 deg of factor 4), 8 with mu_i "
         "(at 001's mesh the same angles as at 4, within 0.02 deg, with the relaxed shear rate of its "
         "shear-induced pressure); docs/models/continuum.md",
     )
-    acoustic_courant_start_up: float | None = Field(
-        None, gt=0, le=8,
-        description="c dt/h during the first start_up_s of simulated time; default 4 with kinetic_theory (with its 2 "
-        "implicit_pressure_iterations: linearised, or at 6, 004's drum bursts from rest and slumps), the "
-        "acoustic_courant_implicit with mu_i; docs/models/continuum.md",
+    implicit_pressure_iterations: int = Field(
+        5, ge=1, le=20,
+        description="most solves of the implicit solid pressure a step: the linearised one, then Picard iterations on "
+        "the secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression) "
+        "until implicit_pressure_tolerance is met; a step that misses it is counted "
+        "(guard_counts.pressure_unconverged_steps); docs/models/continuum.md",
     )
-    start_up_s: float = Field(
-        0.5, ge=0, le=1e4, description="simulated time [s] from t = 0 with acoustic_courant_start_up"
-    )
-    implicit_pressure_iterations: int | None = Field(
-        None, ge=1, le=5,
-        description="solves of the implicit solid pressure a step: 1 the linearised one, more Picard iterations on the "
-        "secant stiffness of the last increment (a convex p_s: the tangent stiffness under-predicts a compression); "
-        "default 2 with kinetic_theory, 1 with mu_i (the same angles with 2 at acoustic_courant_implicit 4); "
-        "docs/models/continuum.md",
+    implicit_pressure_tolerance: float = Field(
+        0.01, gt=0, le=1,
+        description="largest error of the linearised solid pressure a step accepts, |p_s(phi_new) - p_s(phi_old) - "
+        "k dphi|, in units of the pressure of one cell of packed solids, (rho_s - rho_f) phi_max g h; 0.01 moves the "
+        "default drum's angle by < 0.001 deg against one solve; docs/models/continuum.md",
     )
     stress_solve: Literal["segregated", "coupled"] = Field(
         "segregated",

@@ -219,10 +219,9 @@ def test_a_mesh_too_coarse_for_a_flowing_layer_is_refused_before_any_work():
 
 def test_numerical_options_reach_the_solver():
     """The keys of [model.continuum.numerics] ``stress_solve``, ``acoustic_courant_implicit``,
-    ``acoustic_courant_start_up`` (for the first
-    ``start_up_s``, 0.5 s), ``max_time_step_s``, ``implicit_pressure_iterations`` and
-    ``shear_pressure_relaxation_time_s`` (defaults by closure: 6, 4, 2.5e-3 s, 2 and none with
-    kinetic theory; 8, 8, 2e-3 s, 1 and sqrt(d/g)/4 with mu(I)'s eq11_shear, none with its eq11)
+    ``max_time_step_s`` and ``shear_pressure_relaxation_time_s`` (defaults by closure: 6, 2.5e-3 s
+    and none with kinetic theory; 8, 2e-3 s and sqrt(d/g)/4 with mu(I)'s eq11_shear, none with its
+    eq11), ``implicit_pressure_iterations`` and ``implicit_pressure_tolerance`` (5 and 0.01)
     arrive in the solver's options;
     ``cut_cell_merge_alpha`` (default 0.01 with kinetic theory, 0 with mu(I)) in the grid's merged
     groups; out-of-range values are refused. The defaults by closure are the table
@@ -236,26 +235,24 @@ def test_numerical_options_reach_the_solver():
 
     mu = options()
     assert mu.acoustic_courant_implicit == 8.0 and mu.dt_max == 2e-3 and mu.segregated_stress
-    assert mu.implicit_pressure_iterations == 1
+    assert mu.implicit_pressure_iterations == 5 and mu.implicit_pressure_tolerance == 0.01
     assert mu.pressure_rate_relaxation_time == 0.0   # STABLE's eq11 reads no shear rate
     shear = options(pressure_model="eq11_shear")
     assert shear.pressure_rate_relaxation_time == pytest.approx(0.25 * math.sqrt(2e-3 / 9.80665), rel=1e-12)
     assert options(pressure_model="eq11_shear", numerics={
         "shear_pressure_relaxation_time_s": 0.01}).pressure_rate_relaxation_time == 0.01
-    assert mu.acoustic_courant_start_up == 8.0 and mu.start_up_time == 0.5
     kt = options(solid_stress="kinetic_theory")
-    assert kt.acoustic_courant_implicit == 6.0 and kt.dt_max == 2.5e-3 and kt.implicit_pressure_iterations == 2
-    assert kt.acoustic_courant_start_up == 4.0 and kt.pressure_rate_relaxation_time == 0.0
-    started = options(solid_stress="kinetic_theory", numerics={"acoustic_courant_start_up": 3.0, "start_up_s": 0.25})
-    assert started.acoustic_courant_start_up == 3.0 and started.start_up_time == 0.25
+    assert kt.acoustic_courant_implicit == 6.0 and kt.dt_max == 2.5e-3 and kt.implicit_pressure_iterations == 5
+    assert kt.pressure_rate_relaxation_time == 0.0
     set_ = options(solid_stress="kinetic_theory", numerics={"acoustic_courant_implicit": 1.5, "stress_solve": "coupled",
                                                             "max_time_step_s": 5e-4,
-                                                            "implicit_pressure_iterations": 3})
+                                                            "implicit_pressure_iterations": 3,
+                                                            "implicit_pressure_tolerance": 0.1})
     assert set_.acoustic_courant_implicit == 1.5 and not set_.segregated_stress and set_.dt_max == 5e-4
-    assert set_.implicit_pressure_iterations == 3
+    assert set_.implicit_pressure_iterations == 3 and set_.implicit_pressure_tolerance == 0.1
     for bad in ({"acoustic_courant_implicit": 9}, {"max_time_step_s": 0.0}, {"cut_cell_merge_alpha": 0.5},
                 {"implicit_pressure_iterations": 0}, {"shear_pressure_relaxation_time_s": -1e-3},
-                {"acoustic_courant_start_up": 0.0}, {"start_up_s": -1.0}):
+                {"implicit_pressure_tolerance": 0.0}):
         with pytest.raises(CaseError, match=f"model.continuum.numerics.{next(iter(bad))}"):
             build_case({"model": {"kind": "continuum", "continuum": {"numerics": bad}}})
 
@@ -319,16 +316,17 @@ def test_stop_at_steady_state(tmp_path):
 
 
 def test_merged_wall_slivers_are_not_packed_at_20_rpm():
-    """The default drum (l/R = 1/37.5) at 20 rpm with kinetic theory from rest, at its default
-    step: with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 60
-    steps (the bed starts at 0.58) and no solids move faster than 0.3 m/s (the wall: 0.157 m/s);
-    without the merging a sliver of alpha 5e-4 at the rising wall is driven past phi = 0.6 by its
+    """The default drum (l/R = 1/37.5) at 20 rpm with kinetic theory from rest, at c dt/h = 4:
+    with the cut cells below 1 % merged no cell packs beyond phi = 0.585 over the first 60 steps
+    (the bed starts at 0.58) and no solids move faster than 0.3 m/s (the wall: 0.157 m/s); without
+    the merging a sliver of alpha 5e-4 at the rising wall is driven past phi = 0.6 by its
     unbalanced face fluxes and its neighbours splash faster than the merged bed ever moves (0.52 m/s
-    within 60 steps at the defaults since the evening of 2026-12-18; 11 m/s at step 60 with a first
-    step capped at 1.5e-3 s instead of 1.525e-3: the splash itself is erratic)."""
+    within 60 steps; 11 m/s at step 60 with a first step capped at 1.5e-3 s instead of 1.525e-3:
+    the splash itself is erratic). At the default factor 6 the start from rest bursts either way, a
+    burst the run leaves behind (measured: 41.83 deg at 2.5 s, 41.79 at factor 4)."""
     def after(steps, merge):
         case = build_case({"operation": {"speed_rpm": 20.0}, "model": {"kind": "continuum", "continuum": {
-            "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "numerics": {"cut_cell_merge_alpha": merge},
+            "cell_size_over_radius": 1 / 37.5, "solid_stress": "kinetic_theory", "numerics": {"cut_cell_merge_alpha": merge, "acoustic_courant_implicit": 4.0},
             "progress": False}}})
         setup = cm.build_solver(case, cm.settings_of(case))
         cm.initial_bed(setup.solver, case, "rest")
@@ -365,15 +363,19 @@ def test_a_result_folder_is_measured_with_its_own_case(full_run, tmp_path):
 
 
 def test_the_guards_that_alter_the_state_are_counted(full_run, tmp_path):
-    """metrics.json counts each guard over the run and over the averaged part (a part of the run);
+    """metrics.json counts each guard over the run and over the averaged part (a part of the run),
+    with the steps whose implicit pressure missed its tolerance and the mean solves a step;
     the shear-rate cap is a setting: a cap of 1e-3 sqrt(g/d) (0.07 1/s) holds the shear rates of
     the flowing bed, more than ten times as many cells as the default cap (700 1/s)."""
     m = json.loads((full_run.directory / "metrics.json").read_text())
-    names = {"shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells"}
+    names = {"shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells",
+             "pressure_unconverged_steps"}
     assert set(m["guard_counts"]) == names == set(m["guard_counts_averaged"])
     for name in names:
         assert 0 <= m["guard_counts_averaged"][name] <= m["guard_counts"][name]
     assert m["guard_counts"]["bounded_flux_steps"] <= m["steps"]
+    assert m["guard_counts"]["pressure_unconverged_steps"] <= m["steps"]
+    assert 1.0 <= m["solid_pressure_solves_per_step"] <= 5.0
     low = api.run(_case(tmp_path, "low_cap", numerics={"shear_rate_cap_factor": 1e-3}))
     m_low = json.loads((low.directory / "metrics.json").read_text())
     assert m_low["guard_counts"]["shear_rate_capped_cells"] > 10 * max(m["guard_counts"]["shear_rate_capped_cells"], 1)

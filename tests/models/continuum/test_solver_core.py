@@ -96,23 +96,6 @@ def test_slivers_do_not_set_the_acoustic_step():
     assert S.time_step() == pytest.approx(S.opt.acoustic_courant_implicit * g.h / c[k], rel=1e-6)
 
 
-def test_the_start_up_factor_sets_the_acoustic_step_before_the_start_up_time():
-    """``acoustic_courant_start_up`` replaces ``acoustic_courant_implicit`` while the simulated time
-    is below ``start_up_time``: the acoustic step of a bed at rest (no flow, so dt = C_ac h / c_max)
-    at t = 0 and at t = start_up_time stands in the ratio 4 : 6."""
-    g = drum_grid(0.075, 1 / 37.5)
-    S = _solver(g, options=SolverOptions(acoustic_courant_implicit=6.0, acoustic_courant_start_up=4.0,
-                                         start_up_time=0.5, dt_max=1.0))
-    S.set_bed_at_rest(-0.02)
-    S.refresh()
-    early = S.time_step()
-    S.state.time = 0.5
-    late = S.time_step()
-    assert early / late == pytest.approx(4.0 / 6.0, rel=1e-12)
-    assert late == pytest.approx(6.0 * g.h / float(S.wave_speed(S.state.phi, S.state.shear_rate)[
-        g.active & (S.state.phi > S.opt.phi_cfl) & (g.alpha >= S.opt.acoustic_alpha_min)].max()), rel=1e-12)
-
-
 def test_solids_in_the_wall_cells_do_not_move_into_the_wall():
     """A dilute suspension (phi = 0.003, no solid pressure or stress) in a still drum falls under
     gravity; the wall faces carry no flux, and the solids' cell velocity of every cut cell at the
@@ -134,11 +117,13 @@ def test_solids_in_the_wall_cells_do_not_move_into_the_wall():
 
 
 def test_picard_iterations_of_the_implicit_pressure_converge_and_conserve_mass():
-    """The implicit solid pressure solved again on the secant stiffness of its last increment
-    (``implicit_pressure_iterations``) converges: in a loose bed falling onto the floor at 5 cm/s,
-    taken at c dt/h = 5, the 5th and 6th iterates agree far closer than the 1st and the 6th; every iterate
-    conserves the solid volume of the explicit update to round-off (measured: the iterates approach
-    the 6th by 4e-3, 7e-4, 9e-5, 1.4e-5, 1.7e-6 in phi)."""
+    """The implicit solid pressure solved again on the secant stiffness of its last increment (the
+    second solve; each later one on the mean of that secant and the last stiffness) converges: in a
+    loose bed falling onto the floor at 5 cm/s, taken at c dt/h = 5, the iterates approach the 30th
+    (measured: by 4.0e-3, 6.6e-4, 3.9e-4, 2.3e-4, 1.3e-4, 7.5e-5 in phi after 1-6 solves; the
+    linearisation residual falls from 1.28 to 7e-9), and every iterate conserves the solid volume
+    of the explicit update to round-off. Solved to a tolerance, it stops at the first solve that
+    meets it."""
     S = _solver(strip_grid(1, 12, 0.002))
     S.set_bed_at_rest(0.016)
     bed = S.state.phi > 0
@@ -159,14 +144,25 @@ def test_picard_iterations_of_the_implicit_pressure_converge_and_conserve_mass()
     V = S.grid.volume
     phi_adv = seen["args"][1]
     result = {}
-    for k in (1, 5, 6):
+    for k in (1, 6, 30):
         S.state = seen["state"].copy()
         S.opt.implicit_pressure_iterations = k
+        S.opt.implicit_pressure_tolerance = 0.0   # every one of the k solves
         result[k] = original(*seen["args"])
         assert float((V * result[k]).sum()) == pytest.approx(float((V * phi_adv).sum()), rel=1e-12)
-    d16 = np.abs(result[1] - result[6]).max()
-    d56 = np.abs(result[5] - result[6]).max()
-    assert d16 > 1e-4 and d56 < 1e-2 * d16, (d16, d56)
+    assert S.last_pressure_residual < 1e-6
+    d1 = np.abs(result[1] - result[30]).max()
+    d6 = np.abs(result[6] - result[30]).max()
+    assert d1 > 1e-3 and d6 < 0.05 * d1, (d1, d6)
+    # to a tolerance: as many solves as it takes, and the linearisation error it stops at is below it
+    S.state = seen["state"].copy()
+    S.opt.implicit_pressure_iterations, S.opt.implicit_pressure_tolerance = 20, 1e-4
+    original(*seen["args"])
+    assert 1 < S.last_pressure_solves < 20 and S.last_pressure_residual <= 1e-4
+    S.state = seen["state"].copy()
+    S.opt.implicit_pressure_tolerance = 1e30
+    once = original(*seen["args"])
+    assert S.last_pressure_solves == 1 and np.array_equal(once, result[1])
 
 
 def test_the_pressure_reads_the_shear_rate_relaxed_over_its_time():

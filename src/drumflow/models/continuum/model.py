@@ -315,6 +315,7 @@ class ContinuumModel:
         self._last_dt = used
         self.records["dt_sum"] += used
         self.records["run_steps"] += 1
+        self.records["pressure_solves"] = self.records.get("pressure_solves", 0) + solver.last_pressure_solves
         totals = self.records.setdefault("guards", dict.fromkeys(GUARDS, 0))
         for name, count in solver.take_guard_counts().items():
             totals[name] = totals.get(name, 0) + count

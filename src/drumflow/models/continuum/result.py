@@ -144,6 +144,7 @@ def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndar
         "cell_size_over_radius": float(grid.h / R),
         "cell_size_m": float(grid.h),
         "time_step_mean_s": float(meta["dt_sum"]) / run_steps,
+        "solid_pressure_solves_per_step": float(meta.get("pressure_solves", 0)) / run_steps,
         "wall_time_per_simulated_s": float(meta["wall_s"]) / sim if sim > 0 else 0.0,
         "solid_mass_drift_relative": float(drift),
         "fill_realised": float(meta["fill_realised"]),

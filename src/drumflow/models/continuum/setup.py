@@ -65,10 +65,9 @@ def solver_options(s: ContinuumSettings, case) -> SolverOptions:
         implicit_solid_pressure=n.solid_pressure_coupling == "implicit",
         segregated_stress=n.stress_solve == "segregated",
         acoustic_courant_implicit=numerical_setting(s, "acoustic_courant_implicit"),
-        acoustic_courant_start_up=numerical_setting(s, "acoustic_courant_start_up"),
-        start_up_time=n.start_up_s,
         pressure_rate_relaxation_time=shear_pressure_relaxation_time(s, case),
-        implicit_pressure_iterations=numerical_setting(s, "implicit_pressure_iterations"),
+        implicit_pressure_iterations=n.implicit_pressure_iterations,
+        implicit_pressure_tolerance=n.implicit_pressure_tolerance,
         dt_max=numerical_setting(s, "max_time_step_s"),
         shear_rate_cap_factor=n.shear_rate_cap_factor,
     )

@@ -27,12 +27,17 @@ def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, p
     force, ``phx .. pfy`` the face fractions of the step. The solid face and cell velocities of the
     solver's state get the matching correction, and the fluid the opposite volume flux, so the
     mixture flux stays divergence free.
-    ``implicit_pressure_iterations > 1``: Picard iterations on the nonlinear backward Euler, the
-    stiffness of each further solve the secant ``(p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the
-    last increment (the tangent one where ``|dphi| <= 1e-9``). Both closures' pressures are convex
-    in phi near packing, so the tangent stiffness under-predicts the pressure of a compression;
-    at ``c dt/h`` of 4-5 the linearised step lets a freshly sheared kinetic-theory bed dilate and
-    slump, the second solve does not."""
+    The solve is repeated (Picard iterations on the nonlinear backward Euler) until the pressure the
+    flux answered, ``p_s(phi^n) + k dphi``, is the closure's pressure of the new fraction to the
+    tolerance ``implicit_pressure_tolerance`` (:func:`linearisation_residual`), at most
+    ``implicit_pressure_iterations`` solves; each further solve takes the secant stiffness
+    ``k = (p_s(phi^n + dphi) - p_s(phi^n))/dphi`` of the last increment (the tangent one where
+    ``|dphi| <= 1e-9``). Both closures' pressures are convex in phi near packing, so the tangent
+    stiffness under-predicts the pressure of a compression; at ``c dt/h`` of 4-5 the linearised step
+    lets a freshly sheared kinetic-theory bed dilate and slump, the second solve does not. The solves
+    of the step and whether the last met the tolerance are kept on the solver
+    (``last_pressure_solves``, ``last_pressure_residual``; a step whose last solve missed it is
+    counted in ``guard_counts["pressure_unconverged_steps"]``)."""
     s, g = solver.state, solver.grid
     act = g.active
     # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
@@ -44,27 +49,59 @@ def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, p
     V = np.where(act, g.volume, 1.0)
     incr = np.zeros(g.shape)
     solves = max(1, solver.opt.implicit_pressure_iterations)
-    p0 = solver._state_pressure(phi, gamma_p) if solves > 1 else None
+    tolerance = solver.opt.implicit_pressure_tolerance
+    p0 = solver._state_pressure(phi, gamma_p)
+    scale = pressure_scale(solver)
+    residual = 0.0
     for it in range(solves):
         if it > 0:
             # Picard: the secant stiffness of the last increment (p_s convex: the tangent one
             # under-predicts a compression's pressure), the tangent one where it is tiny
-            p1 = solver.pressure_of(np.clip(phi + incr, 0.0, solver.phi_max - 1e-12), gamma_p)
             with np.errstate(divide="ignore", invalid="ignore"):
                 sec = np.maximum((p1 - p0) / incr, 0.0)
+            # the second solve takes the secant; later ones its mean with the last stiffness, which
+            # damps the fixed-point iteration's alternation (a stiffer step compresses less, whose
+            # secant is softer)
+            sec = sec if it == 1 else 0.5 * (sec + stiff)
             stiff = np.where(live & (np.abs(incr) > 1e-9), sec, stiff)
         sx = np.minimum(stiff, np.roll(stiff, 1, axis=1))
         sy = np.minimum(stiff, np.roll(stiff, 1, axis=0))
         Dx = np.where(g.ax > 0, phx * cpx * sx, 0.0)
         Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
         if not (Dx.any() or Dy.any()):
+            solver.last_pressure_solves, solver.last_pressure_residual = it, 0.0
             return phi_adv
         _, _, v = op.poisson_matrix(solver.index, g.ax, g.ay, Dx, Dy)
         A = solver._solid_pressure_solver.values(v * dt, V[act])
         incr = np.zeros(g.shape)
         incr[act] = solver._solid_pressure_solver.solve(A, (V * (phi_adv - phi))[act])
+        p1 = solver.pressure_of(np.clip(phi + incr, 0.0, solver.phi_max - 1e-12), gamma_p)
+        residual = linearisation_residual(p0, p1, stiff, incr, live, scale)
+        if residual <= tolerance:
+            break
+    else:
+        solver.guard_counts["pressure_unconverged_steps"] += 1
+    solver.last_pressure_solves, solver.last_pressure_residual = it + 1, residual
     _correct_velocities(solver, incr, cpx, cpy, sx, sy, phx, phy, pfx, pfy)
     return np.where(act, phi + incr, 0.0)
+
+
+def pressure_scale(solver) -> float:
+    """The pressure of one cell layer of packed solids under gravity, ``(rho_s - rho_f) phi_max |g| h``
+    [Pa]: the scale of :func:`linearisation_residual` (a pressure error of this size across a cell
+    is a face force as large as the solids' weight)."""
+    return max((solver.rho_s - solver.rho_f) * solver.phi_max * float(np.hypot(*solver.g)) * solver.grid.h, 1e-300)
+
+
+def linearisation_residual(p0, p1, stiff, incr, live, scale) -> float:
+    """The largest error of the linearised pressure over the live cells, in units of ``scale``::
+
+        r = max |p_s(phi^n + dphi) - p_s(phi^n) - k dphi| / scale
+
+    ``p0``, ``p1`` the closure's pressures at the old and the new fraction, ``k`` the stiffness the
+    solve used, ``dphi`` its increment. Zero when the step's pressure is the closure's."""
+    err = np.abs(p1 - p0 - stiff * incr)
+    return float(err[live].max(initial=0.0)) / scale
 
 
 def _correct_velocities(solver, incr, cpx, cpy, sx, sy, phx, phy, pfx, pfy) -> None:

@@ -110,9 +110,8 @@ class SolverOptions:
     shear_rate_cap_factor: float = 10.0  # closures see min(gamma_dot, factor sqrt(g/d)) (0: no cap)
     rate_pressure_dt_limit: bool = False  # diffusive dt limit of a rate-dependent p_s (needed without the cap; always on with the algebraic Theta)
     acoustic_courant_implicit: float = 2.0  # c dt / h with the implicit pressure (its linearisation's range)
-    acoustic_courant_start_up: float = 0.0  # the smaller c dt / h before start_up_time (0: none)
-    start_up_time: float = 0.0  # [s] of simulated time with acoustic_courant_start_up
-    implicit_pressure_iterations: int = 1  # solves of the implicit pressure: 1 linearised, more Picard (secant stiffness)
+    implicit_pressure_iterations: int = 1  # most solves of the implicit pressure a step (Picard on the secant stiffness)
+    implicit_pressure_tolerance: float = 0.01  # largest linearisation error of p_s, in (rho_s - rho_f) phi_max |g| h
     source_merge_alpha: float = 0.5  # cut cells below this fraction take the Theta sources of their merged group
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
@@ -124,8 +123,11 @@ class SolverOptions:
 #: whose fluxes were scaled to keep ``0 <= phi <= phi_max`` (:func:`.operators.bounded_update`),
 #: wall cells whose solid velocity into the wall was removed
 #: (:meth:`ContinuumSolver._stop_solids_at_the_wall`), and cells holding solids below ``phi_res``
-#: whose velocity was set to the fluid's (phantoms, :func:`.projection.project`)
-GUARDS = ("shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells")
+#: whose velocity was set to the fluid's (phantoms, :func:`.projection.project`); and, not a guard
+#: but counted with them, steps whose implicit solid pressure missed its tolerance in the most
+#: solves allowed (:func:`.solid_pressure.implicit_pressure_correction`)
+GUARDS = ("shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells",
+          "pressure_unconverged_steps")
 
 
 class ContinuumSolver:
@@ -230,6 +232,7 @@ class ContinuumSolver:
         self.last_dt = 0.0
         self.last_limiter = 1.0
         self.guard_counts = dict.fromkeys(GUARDS, 0)
+        self.last_pressure_solves, self.last_pressure_residual = 0, 0.0
         self._stiffness_cache = None
         self._raw_pressure = None
 
@@ -542,10 +545,6 @@ class ContinuumSolver:
             # its linearisation of a convex p_s(phi) holds only while a step compresses a cell by
             # a fraction of its distance to phi_min: a few cells per wave passage
             c_ac = o.acoustic_courant_implicit if o.implicit_solid_pressure else o.acoustic_courant
-            if o.implicit_solid_pressure and o.acoustic_courant_start_up > 0 and s.time < o.start_up_time:
-                # the start from rest (a dense bed under a turning wall) bursts at factors its
-                # rolling bed takes (kinetic theory on 004's drum: docs/models/continuum.md)
-                c_ac = min(c_ac, o.acoustic_courant_start_up)
             dt = min(dt, c_ac * g.h / (umax + cmax))
         return dt
 

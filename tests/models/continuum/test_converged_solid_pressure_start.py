@@ -1,11 +1,12 @@
-"""Kinetic theory's start-up factor on seed 004's drum (issue 4; docs/models/continuum.md, "Start-up factor").
+"""The implicit solid pressure iterated to its tolerance starts seed 004's drum at its running
+time step (docs/models/continuum.md, "Implicit solid pressure").
 
 004's soybean drum (D = 215 mm, fill 18.81 %, 6.2 mm beans, e = 0.85, 1.45 rad/s, no end walls,
 packing limit 0.6, the JJ frictional pressure from phi = 0.59, Theta transported), l/R = 1/15,
-from rest. Started at the acoustic factor 6 the dense bed bursts under the turning wall and then
-slumps in cycles (measured: 30.8 deg with a frame std of 31 deg over 4 s); with the default start-up
-(factor 4 for the first 0.5 s, then 6) it rolls steadily at 42.8 deg, as at factor 4 throughout
-(42.9 deg).
+from rest at the acoustic factor 6 of kinetic theory. With the pressure solved to the default
+tolerance the bed rolls steadily (measured: 42.83 deg, frame std 0.15 deg; 42.85 deg when it was
+started at factor 4 for its first 0.5 s with two solves a step); with one (linearised) solve a
+step the dense bed bursts under the turning wall and slumps in cycles.
 """
 
 from __future__ import annotations
@@ -16,7 +17,6 @@ import pytest
 
 from drumflow import api
 from drumflow.case import build_case
-
 
 
 def _run(tmp_path, name, **over):
@@ -31,10 +31,11 @@ def _run(tmp_path, name, **over):
     return api.run(case).metrics
 
 
-def test_004s_bed_rolls_at_factor_6_after_the_start_up_and_slumps_without_it(tmp_path):
-    rolled = _run(tmp_path, "start_up")
+def test_004s_bed_rolls_from_rest_at_factor_6_with_the_converged_pressure_and_slumps_with_one_solve(tmp_path):
+    rolled = _run(tmp_path, "converged")
     assert rolled["steady_state_reached"]
-    assert rolled["angle_of_repose_deg"] == pytest.approx(42.85, abs=0.5)
+    assert rolled["angle_of_repose_deg"] == pytest.approx(42.83, abs=0.5)
     assert rolled["angle_of_repose_frame_std_deg"] < 0.5
-    burst = _run(tmp_path, "no_start_up", numerics={"acoustic_courant_start_up": 6.0})
+    assert rolled["solid_pressure_solves_per_step"] > 1.5
+    burst = _run(tmp_path, "one_solve", numerics={"implicit_pressure_iterations": 1})
     assert burst["angle_of_repose_frame_std_deg"] > 5.0 or burst["angle_of_repose_deg"] < 35.0
