@@ -71,12 +71,12 @@ def test_homogeneous_cooling_follows_haffs_law():
 # --- (b) uniform simple shear --------------------------------------------------------------------
 
 
-def _uniform_shear(phi, k_fs, dt, steps, gam=20.0):
+def _uniform_shear(phi, k_fs, dt, steps, gam=20.0, h=0.01):
     """(Theta after ``steps`` of ``dt`` from 0, the closure's algebraic_temperature, the closure,
     the grid) for a fixed uniform shear rate ``gam`` (D':D' = gam^2/2, no dilation, no flux, no
-    gradients: no conduction) at solid fraction ``phi`` on 2 x 2 cells of 1 cm."""
+    gradients: no conduction) at solid fraction ``phi`` on 2 x 2 cells of ``h`` (1 cm)."""
     clo = _kt_closure(ContinuumSettings(solid_stress="kinetic_theory"))
-    g = strip_grid(2, 2, 0.01)
+    g = strip_grid(2, 2, h)
     phis = np.full(g.shape, phi)
     zero = np.zeros(g.shape)
     theta = np.zeros(g.shape)
@@ -99,23 +99,26 @@ def test_uniform_shear_relaxes_to_the_algebraic_temperature(k_fs):
     assert np.ptp(theta) < 1e-12 * eq
 
 
-def test_uniform_shear_of_a_dilute_cell_relaxes_to_the_free_path_capped_temperature():
-    """The same uniform shear (20 1/s, no drag) at phi = 0.02 on cells of h = 1 cm: the mean free
-    path d/(6 sqrt(2) phi g0) = 8.6 mm is close to h, so the production carries
-    f_K = h^2/(h^2 + lambda^2) = 0.57. Answer: the steady state is f_K times the closure's
+def test_uniform_shear_of_a_dilute_cell_relaxes_to_the_free_path_capped_temperature_on_any_mesh():
+    """The same uniform shear (20 1/s, no drag) at phi = 0.02: the mean free path
+    d/(6 sqrt(2) phi g0) = 8.6 mm is 4.3 grain diameters (2 mm glass), so the production carries
+    f_K = d^2/(d^2 + lambda^2) = 0.051. Answer: the steady state is f_K times the closure's
     algebraic_temperature (production f_K 2 H1 s D':D' = dissipation G1 s^3), the algebraic mode's
-    capped value; without the factor it would be 1/f_K = 1.7 times higher."""
-    theta, eq, clo, g = _uniform_shear(0.02, 0.0, 1e-2, 3000)
+    capped value, the same on cells of 1 cm and of 4 mm (the factor reads the grain, not the cell)."""
+    coarse, eq, clo, _ = _uniform_shear(0.02, 0.0, 1e-2, 6000)
+    fine, _, _, _ = _uniform_shear(0.02, 0.0, 1e-2, 6000, h=0.004)
     lam = float(kt.mean_free_path(0.02, clo.d, clo.phi_max, clo.gap_min))
-    f_k = g.h ** 2 / (g.h ** 2 + lam ** 2)
-    assert 0.5 < f_k < 0.65
-    assert theta.mean() == pytest.approx(f_k * eq, rel=1e-3)
+    f_k = clo.d ** 2 / (clo.d ** 2 + lam ** 2)
+    assert 0.045 < f_k < 0.06
+    assert float(kt.free_path_factor(0.02, clo.d, clo.phi_max, clo.gap_min)) == pytest.approx(f_k, rel=1e-12)
+    assert coarse.mean() == pytest.approx(f_k * eq, rel=1e-3)
+    assert fine.mean() == pytest.approx(coarse.mean(), rel=1e-9)
 
 
 def test_algebraic_mode_sets_theta_from_the_closure():
     """granular_temperature = "algebraic": after refresh Theta is the closure's algebraic_temperature
-    at the state's shear rate (0 for a bed at rest), times the free-path factor h^2/(h^2 + lambda^2)
-    (lambda = 3.6e-5 m at phi = 0.5 against h = 2 mm: 1 - 3.3e-4)."""
+    at the state's shear rate (0 for a bed at rest), times the free-path factor d^2/(d^2 + lambda^2)
+    (lambda = 3.6e-5 m at phi = 0.5 against d = 2 mm: 1 - 3.3e-4)."""
     st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
     g = strip_grid(1, 6, 0.002)
     S = _solver(g, st, gravity=(0.0, 0.0))
@@ -128,7 +131,7 @@ def test_algebraic_mode_sets_theta_from_the_closure():
     eq = kt.algebraic_temperature(0.5, 0.5 * gam * gam, 0.0, 0.0, clo.rho_s, clo.d, clo.restitution,
                                   clo.phi_max, clo.gap_min)
     lam = kt.mean_free_path(0.5, clo.d, clo.phi_max, clo.gap_min)
-    factor = g.h**2 / (g.h**2 + lam**2)
+    factor = clo.d**2 / (clo.d**2 + lam**2)
     assert 1 - 4e-4 < factor < 1 - 3e-4
     np.testing.assert_allclose(S.state.theta[inner, 0], eq * factor, rtol=1e-10)
     assert np.all(S.state.theta[inner, 0] > 0)
@@ -137,8 +140,8 @@ def test_algebraic_mode_sets_theta_from_the_closure():
 def test_algebraic_theta_is_capped_at_the_free_path_in_dilute_cells():
     """A dilute sheared gas, phi = 1e-3, u = 10 y (gamma_dot = 10 1/s), h = 2 mm. The local balance
     gives Theta = H1 gamma_dot^2 / G1 ~ (gamma_dot d / phi)^2 (24 m^2/s^2 here); the mean free path
-    d / (6 sqrt(2) phi g0) = 0.21 m is 100 cells. Answer: Theta = the balance times
-    h^2 / (h^2 + lambda^2), about 1e-4 of it."""
+    d / (6 sqrt(2) phi g0) = 0.21 m is 100 grains. Answer: Theta = the balance times
+    d^2 / (d^2 + lambda^2), about 1e-4 of it."""
     st = ContinuumSettings(solid_stress="kinetic_theory", granular_temperature="algebraic", drag="none")
     g = strip_grid(1, 6, 0.002)
     S = _solver(g, st, gravity=(0.0, 0.0))
@@ -152,7 +155,7 @@ def test_algebraic_theta_is_capped_at_the_free_path_in_dilute_cells():
                                   clo.phi_max, clo.gap_min)
     lam = kt.mean_free_path(1e-3, clo.d, clo.phi_max, clo.gap_min)
     assert 0.2 < lam < 0.22 and np.all(eq > 20.0)
-    np.testing.assert_allclose(S.state.theta[inner, 0], eq * g.h**2 / (g.h**2 + lam**2), rtol=1e-10)
+    np.testing.assert_allclose(S.state.theta[inner, 0], eq * clo.d**2 / (clo.d**2 + lam**2), rtol=1e-10)
     assert S.state.theta[inner, 0].max() < 2e-4 * eq.min()
 
 
@@ -178,7 +181,7 @@ def test_algebraic_theta_leaves_out_the_compression_work():
     g = strip_grid(1, 6, 0.002)
     inner = slice(1, -1)
     lam = kt.mean_free_path(0.55, clo.d, clo.phi_max, clo.gap_min)
-    factor = g.h**2 / (g.h**2 + lam**2)
+    factor = clo.d**2 / (clo.d**2 + lam**2)
     for rate in (20.0, -20.0):
         S = _solver(g, st, gravity=(0.0, 0.0))
         S.state.phi = np.full(g.shape, 0.55)

@@ -37,15 +37,15 @@ Discretisation (one step ``dt``, cell ``i`` of volume ``V``, ``c = 3/2 rho_s phi
   sqrt(Theta)) but not of the physics (in ``s`` the production is finite at ``s = 0``); the floor
   (1e-12 m^2/s^2 by default, a fluctuation speed of 1e-6 m/s) lets a sheared bed that starts at
   ``Theta = 0`` heat up;
-* the production carries the free-path factor ``f_K = h^2/(h^2 + lambda^2)`` of the cell size ``h``
-  and the mean free path ``lambda = d/(6 sqrt(2) phi g0)`` (:func:`.closures.kinetic_theory.mean_free_path`;
+* the production carries the free-path factor ``f_K = d^2/(d^2 + lambda^2)`` of the grain diameter
+  ``d`` and the mean free path ``lambda = d/(6 sqrt(2) phi g0)`` (:func:`.closures.kinetic_theory.free_path_factor`;
   interpretation, not in 002 or 004): the dilute viscosity of eq 18 does not vanish with phi while
   the capacity and the dissipation do, so a nearly empty cell sheared at the shear-rate cap heated
   to 1e2-4e3 m^2/s^2 (kinetic pressure waves of 10-60 m/s that collapsed the step; the default drum
-  at 20 rpm, l/R = 1/37.5, diverged at 1.0-1.3 s). Where the free path is longer than the cell, the
-  gradients a cell sees are not the ones a particle crosses between collisions (a Knudsen-type
-  correction). ``f_K = 1 - 3e-4`` at phi = 0.5, 0.99 at phi = 0.3, 0.77 at 0.1 (2 mm glass, h = 2
-  mm). In uniform shear without drag the fixed point is then ``f_K H1 gamma_dot^2 / G1``: the
+  at 20 rpm, l/R = 1/37.5, diverged at 1.0-1.3 s). Where the free path is longer than a grain, the
+  fluctuation velocity is held at the velocity difference over a grain (a Knudsen-type
+  correction); the grain's length, not the cell's, keeps the physics the same on every mesh.
+  ``f_K = 1 - 3e-4`` at phi = 0.5, 0.99 at phi = 0.3, 0.77 at 0.1. In uniform shear without drag the fixed point is then ``f_K H1 gamma_dot^2 / G1``: the
   algebraic mode's capped temperature;
 * walls: a no-slip wall has zero flux; a Johnson-Jackson wall the Robin flux
   ``q_w = H_w s u_slip^2 - D_w Theta^{3/2}`` of :func:`.closures.walls.johnson_jackson_heat_flux`
@@ -138,8 +138,7 @@ def advance_granular_temperature(theta, phi, dt, Qx, Qy, div_u, strain_sq, k_fs,
     p1, h1, l1, g1, g0 = (_scatter(q, live) for q in kinetic_coefficients(closure, phi[live]))
     b = (p1 - g0) * div_u
     sink = g1 * s_n + 3.0 * k_fs + np.maximum(b, 0.0)
-    lam = _scatter(kt.mean_free_path(phi[live], closure.d, closure.phi_max, closure.gap_min), live)
-    free_path = g.h * g.h / (g.h * g.h + lam * lam)
+    free_path = _scatter(kt.free_path_factor(phi[live], closure.d, closure.phi_max, closure.gap_min), live)
     source = free_path * (2.0 * h1 * s_p * strain_sq + l1 * s_p * div_u * div_u) + np.maximum(-b, 0.0) * th
     cap = 1.5 * rho_s * phi
 

@@ -42,7 +42,7 @@ Kinetic theory: the granular temperature ``Theta`` (``Fields.theta``) enters eve
 :class:`SolidState` the solver builds (:meth:`ContinuumSolver.solid_state`; a bed at rest set up by
 :meth:`ContinuumSolver.set_bed_at_rest` has ``Theta = 0``, held by the frictional pressure alone).
 ``granular_temperature = "algebraic"``: :meth:`ContinuumSolver.refresh` sets Theta to the closure's
-local equilibrium, capped by the mean free path (``Theta h^2/(h^2 + lambda^2)``), without the
+local equilibrium, capped by the mean free path (``Theta d^2/(d^2 + lambda^2)``, d the grain diameter), without the
 compression work (``max(div u, 0)``), and :meth:`ContinuumSolver.time_step` keeps the diffusive
 limit of its rate-dependent kinetic pressure (without it the default drum ran 3.7x longer steps,
 stably, but its angle came out 2.7 deg lower; halving the limited step changes it by 0.01 deg:
@@ -78,7 +78,7 @@ from drumflow.models.continuum import operators as op
 from drumflow.models.continuum.closures.base import SolidState
 from drumflow.models.continuum.closures.end_walls import NoEndWalls
 from drumflow.models.continuum.closures.kinematics import shear_rate as shear_rate_ufunc
-from drumflow.models.continuum.closures.kinetic_theory import mean_free_path
+from drumflow.models.continuum.closures.kinetic_theory import free_path_factor
 from drumflow.models.continuum.fields import Fields
 from drumflow.models.continuum.granular_temperature import advance_granular_temperature
 from drumflow.models.continuum.grid import Grid, small_cell_groups
@@ -423,8 +423,8 @@ class ContinuumSolver:
         divergence and the drag of the current state; 0 in empty cells (``phi < phi_cfl``). Small
         cut cells read the sources (``gamma^2``, ``div u``) of their merged group, as in the
         transport mode. The local balance holds where the mean free path ``lambda`` is short against
-        a cell; beyond, Theta is capped at the velocity difference over a cell, ``Theta h^2 /
-        (h^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
+        a grain; beyond, Theta is capped at the velocity difference over a grain diameter d,
+        ``Theta d^2 / (d^2 + lambda^2)`` (closures.kinetic_theory, "Local equilibrium"). The balance reads
         ``max(div u, 0)``: dilation cools, but the compression work ``-p_s div u`` is left out (with
         no heat capacity it fed back through the pressure and diverged; docs/models/continuum-solid-stress.md)."""
         return self._local_balance_temperature(np.sqrt(self._group_mean(gamma * gamma)))
@@ -435,8 +435,7 @@ class ContinuumSolver:
         st = SolidState(phi=s.phi, shear_rate=gamma_src, div_u=np.maximum(self._solid_divergence(), 0.0))
         with np.errstate(invalid="ignore", over="ignore"):
             th = np.asarray(self._kt.equilibrium_temperature(st, self._drag_coefficient()), dtype=float)
-            lam = np.asarray(mean_free_path(s.phi, self._kt.d, self._kt.phi_max, self._kt.gap_min), dtype=float)
-            th = th * (g.h * g.h / (g.h * g.h + lam * lam))
+            th = th * np.asarray(free_path_factor(s.phi, self._kt.d, self._kt.phi_max, self._kt.gap_min), dtype=float)
         ok = g.active & (s.phi >= self.opt.phi_cfl) & np.isfinite(th)
         return np.where(ok, np.maximum(th, 0.0), 0.0)
 

@@ -78,10 +78,11 @@ Local equilibrium needs a mean free path (:func:`mean_free_path`, ``d / (6 sqrt(
 short against the length over which the shear changes. In the dilute limit the balance above
 gives ``Theta = H1 gamma_dot^2 / G1 ~ (gamma_dot d)^2 / phi^2`` (the dilute viscosity does not
 vanish with phi, the dissipation does as phi^2): a fluctuation velocity of the order of the
-velocity difference over a free path. The solver caps it at the velocity difference over a cell
-of size ``h``, ``Theta h^2 / (h^2 + lambda^2)`` (interpretation, not in 004: a Knudsen-type
-correction of the local balance, which 004's Fluent runs did not need or did not state; in the
-dense layer ``lambda < 0.01 d`` and the factor is 1 within 1e-4).
+velocity difference over a free path. The solver caps it at the velocity difference over a grain
+diameter, ``Theta d^2 / (d^2 + lambda^2)`` (:func:`free_path_factor`; interpretation, not in 004:
+a Knudsen-type correction of the local balance, which 004's Fluent runs did not need or did not
+state; in the dense layer ``lambda < 0.01 d`` and the factor is 1 within 1e-4). The length is the
+grain's, not the cell's: the physics is the same on every mesh.
 
 Friction coefficient kinetic theory imposes: in steady simple shear with the algebraic Theta,
 ``Theta = H1 gamma_dot^2 / G1`` and ``|tau| / p_s = sqrt(H1 G1) / P1`` -- a rate-independent friction
@@ -235,6 +236,17 @@ def mean_free_path(phi, d, phi_max, gap_min):
     if ph <= 0.0:
         return math.inf
     return d / (6.0 * math.sqrt(2.0) * ph * radial_distribution(ph, phi_max, gap_min))
+
+
+@ufunc(4)
+def free_path_factor(phi, d, phi_max, gap_min):
+    """``f_K = d^2 / (d^2 + lambda^2)`` [-], ``lambda`` the :func:`mean_free_path`: the cap of the
+    local balance at the velocity difference over a grain diameter (module docstring, "Local
+    equilibrium"); 1 within 1e-4 in a dense bed, 0 for ``phi <= 0``."""
+    lam = mean_free_path(phi, d, phi_max, gap_min)
+    if math.isinf(lam):
+        return 0.0
+    return d * d / (d * d + lam * lam)
 
 
 @ufunc(4)
