@@ -6,8 +6,8 @@ the mesh, the simulated time and output, the initial bed, and the run control (p
 checkpoints, steady-state detection, guards). ``[model.continuum.numerics]``
 (:class:`ContinuumNumerics`) holds how the equations are advanced and regularised -- the Courant
 numbers, the time-step limit, the implicit or explicit coupling of the solid pressure, the
-Picard iterations of the implicit pressure and their tolerance, the stress solve, the cut-cell merge threshold and the
-regularisations of the viscosities -- choices that leave a converged steady state unchanged; most
+Picard iterations of the implicit pressure and their tolerance, the stress solve, the cut-cell
+merge threshold and the regularisations of the viscosities -- choices that leave a converged steady state unchanged; most
 users never set them. A numerics key written in ``[model.continuum]`` itself is refused with the
 table it belongs to.
 
@@ -106,8 +106,8 @@ class ContinuumNumerics(BaseModel):
     )
     implicit_pressure_tolerance: float = Field(
         0.01, gt=0, le=1,
-        description="largest error of the linearised solid pressure a step accepts, |p_s(phi_new) - p_s(phi_old) - "
-        "k dphi|, in units of the pressure of one cell of packed solids, (rho_s - rho_f) phi_max g h; 0.01 moves the "
+        description="largest error of the linearised solid pressure a step accepts, abs(p_s(phi_new) - p_s(phi_old) - "
+        "k dphi), in units of the pressure of one cell of packed solids, (rho_s - rho_f) phi_max g h; 0.01 moves the "
         "default drum's angle by < 0.001 deg against one solve; docs/models/continuum.md",
     )
     stress_solve: Literal["segregated", "coupled"] = Field(

@@ -45,8 +45,8 @@ Discretisation (one step ``dt``, cell ``i`` of volume ``V``, ``c = 3/2 rho_s phi
   at 20 rpm, l/R = 1/37.5, diverged at 1.0-1.3 s). Where the free path is longer than a grain, the
   fluctuation velocity is held at the velocity difference over a grain (a Knudsen-type
   correction); the grain's length, not the cell's, keeps the physics the same on every mesh.
-  ``f_K = 1 - 3e-4`` at phi = 0.5, 0.99 at phi = 0.3, 0.77 at 0.1. In uniform shear without drag the fixed point is then ``f_K H1 gamma_dot^2 / G1``: the
-  algebraic mode's capped temperature;
+  ``f_K = 1 - 3e-4`` at phi = 0.5, 0.99 at phi = 0.3, 0.77 at 0.1. In uniform shear without drag
+  the fixed point is then ``f_K H1 gamma_dot^2 / G1``: the algebraic mode's capped temperature;
 * walls: a no-slip wall has zero flux; a Johnson-Jackson wall the Robin flux
   ``q_w = H_w s u_slip^2 - D_w Theta^{3/2}`` of :func:`.closures.walls.johnson_jackson_heat_flux`
   (``H_w`` slip heating explicit with ``s_+``, wall dissipation ``D_w s^n Theta^{n+1}`` implicit),
