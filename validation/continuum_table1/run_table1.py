@@ -13,8 +13,8 @@ defaults -- the calibrated values of ``drumflow.case.calibration`` included -- a
     python validation/continuum_table1/run_table1.py run --variant mesh50 --mesh 50
     python validation/continuum_table1/run_table1.py table        # table.md, table.csv, table1.png
 
-``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting (``fluid.key=value`` a ``[fluid]`` one)
-(``numerics.key=value`` one of its numerics table); a row
+``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting
+(``numerics.key=value`` one of its numerics table, ``fluid.key=value`` one of ``[fluid]``); a row
 whose ``metrics.json`` exists is read, not rerun. ``--dt-factor f`` multiplies every time-step
 limit (the Courant number, the acoustic Courant numbers of the implicit solid pressure and of the
 start-up, the largest step). Each row's result is also written to ``results/<variant>.csv``
