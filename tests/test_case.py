@@ -34,6 +34,15 @@ def test_resolved_case_fills_every_library_field():
     assert case.material.internal_friction_angle_deg == pytest.approx(math.degrees(math.atan((0.33 + 0.54) / 2)))
 
 
+def test_the_fluid_state_comes_from_the_library_and_a_given_one_is_kept():
+    """Air is a gas and water a liquid (the state picks the calibrations that differ between them);
+    a fluid made from a library one by overriding its properties keeps the state unless it is given."""
+    assert (build_case({}).fluid.state, build_case({"fluid": {"name": "water"}}).fluid.state) == ("gas", "liquid")
+    oil = build_case({"fluid": {"name": "water", "density_kg_m3": 870.0, "viscosity_pa_s": 0.03}}).fluid
+    assert (oil.density_kg_m3, oil.state) == (870.0, "liquid")
+    assert build_case({"fluid": {"name": "air", "density_kg_m3": 5.0, "state": "gas"}}).fluid.state == "gas"
+
+
 def test_resolved_case_round_trips_exactly():
     case = build_case(
         {
@@ -74,6 +83,7 @@ def test_load_case_reads_a_file_and_reports_a_missing_one(tmp_path):
         ({"material": {"particle_diameter_m": 0.016}}, "material.particle_diameter_m", "0.016"),
         ({"material": {"mu_d": 0.3}}, "material.mu_d", "0.3"),
         ({"fluid": {"density_kg_m3": 3000.0}}, "fluid.density_kg_m3", "3000.0"),
+        ({"fluid": {"state": "plasma"}}, "fluid.state", "plasma"),
         ({"model": {"kind": "magic"}}, "model.kind", "magic"),
         ({"output": {"dpi": 5}}, "output.dpi", "5"),
     ],

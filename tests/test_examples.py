@@ -35,4 +35,7 @@ def test_the_simulation_model_examples_are_valid_files():
     assert sweep.base_data["model"]["kind"] == "continuum"
     spec, base, targets = _load_spec(EXAMPLES / "calibrate_continuum_end_walls.toml")
     assert [p.field for p in spec.parameter] == ["model.continuum.end_wall_friction"]
-    assert [t.value for t in targets] == [31.3, 33.7, 39.1]
+    assert (base["fluid"]["name"], [t.value for t in targets]) == ("air", [31.3, 33.7])
+    spec, base, targets = _load_spec(EXAMPLES / "calibrate_continuum_end_walls_submerged.toml")
+    assert [p.field for p in spec.parameter] == ["model.continuum.end_wall_friction"]
+    assert (base["fluid"]["name"], [t.value for t in targets]) == ("water", [31.0])

@@ -26,8 +26,8 @@ DATA = HERE / "data" / "reference"
 #: physics pins, written by hand and never re-recorded: the default case (continuum, mu(I), glass in
 #: 001's 75 mm drum at 10 rpm, 001's mesh l/R = 1/37.5, deterministic) rolls with 001's theta_m (the
 #: largest local surface angle) of 33.66 deg, a mid-chord fit of 33.40 deg and a flowing depth of
-#: 13.6 mm (001 Table I: 33.7 deg for glass at 10 rpm, one of the three rows the end-wall friction
-#: is fitted on). A change that moves them further than the tolerance is a change of the physics and
+#: 13.6 mm (001 Table I: 33.7 deg for glass at 10 rpm, one of the two dry rows the end-wall friction
+#: in a gas is fitted on). A change that moves them further than the tolerance is a change of the physics and
 #: says so where it changes these numbers.
 #: 001 Table I, dry glass at 10 rpm (the default case's drum, fill and speed), measured theta_m [deg]
 TABLE_I_GLASS_10RPM_DEG = table_i_entry("glass", "dry", 10.0).angle_of_repose_deg

@@ -15,9 +15,10 @@ defaults -- the calibrated values of ``drumflow.case.calibration`` included -- a
 
 ``--only ROW ...`` runs a subset; ``--set key=value`` adds a ``[model.continuum]`` setting
 (``numerics.key=value`` one of its numerics table, ``fluid.key=value`` one of ``[fluid]``); a row
-whose ``metrics.json`` exists is read, not rerun. ``--dt-factor f`` multiplies every time-step
-limit (the Courant number, the acoustic Courant numbers of the implicit solid pressure and of the
-start-up, the largest step). Each row's result is also written to ``results/<variant>.csv``
+whose folder holds a finished run of the same resolved case (its ``case.toml``, calibrations
+included) is read, not rerun; a folder of another case is cleared and run again. ``--dt-factor f``
+multiplies every time-step limit (the Courant number, the acoustic Courant number of the implicit
+solid pressure, the largest step). Each row's result is also written to ``results/<variant>.csv``
 (committed), which ``table`` reads.
 
 Angles: ``angle_of_repose_max_local_deg`` is 001's definition (the largest angle of the local free
@@ -33,6 +34,7 @@ import csv
 import json
 import math
 import platform
+import shutil
 import time
 from pathlib import Path
 
@@ -114,6 +116,15 @@ def window_study(folder: Path) -> dict:
     return out
 
 
+def _finished_with(folder: Path, case) -> bool:
+    """Whether ``folder`` holds a finished run of exactly ``case`` (its resolved case.toml, every
+    default and calibration filled in): only then are its results reused."""
+    try:
+        return (folder / "metrics.json").exists() and (folder / "case.toml").read_text() == case.to_toml()
+    except OSError:
+        return False
+
+
 def run_row(row: str, variant: str, mesh: float, duration: float, dt_factor: float, sets: dict) -> dict:
     from drumflow import api
     from drumflow.case import build_case
@@ -125,10 +136,12 @@ def run_row(row: str, variant: str, mesh: float, duration: float, dt_factor: flo
            "table_i_deg": table_i_entry(material, condition, rpm).angle_of_repose_deg, "mesh": mesh,
            "dt_factor": dt_factor,
            "sets": json.dumps(sets, sort_keys=True)}
-    if not (folder / "metrics.json").exists():
+    case = build_case(case_dict(row, mesh, duration, dt_factor, sets, folder))
+    if not _finished_with(folder, case):
+        shutil.rmtree(folder, ignore_errors=True)  # a run of another case (older defaults) is not resumed
         t0 = time.time()
         try:
-            api.run(build_case(case_dict(row, mesh, duration, dt_factor, sets, folder)))
+            api.run(case)
         except (RunStopped, ValueError) as exc:
             rec.update(status="stopped", note=str(exc).splitlines()[0][:200])
             return rec

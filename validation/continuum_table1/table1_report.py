@@ -81,6 +81,8 @@ def write_report(here: Path, rows: dict, extras: dict, read_results, machine: st
         "held_out_dry_theta_m": summary([r["theta_m_error_deg"] for r in held if "_dry_" in r["row"]]),
         "held_out_submerged_theta_m": summary([r["theta_m_error_deg"] for r in held if "_submerged_" in r["row"]]),
         "held_out_submerged_fit": summary([r["fit_error_deg"] for r in held if "_submerged_" in r["row"]]),
+        "held_out_slow_theta_m": summary([r["theta_m_error_deg"] for r in held if not r["row"].endswith("_20")]),
+        "held_out_20_theta_m": summary([r["theta_m_error_deg"] for r in held if r["row"].endswith("_20")]),
         "fitted_theta_m": summary([r["theta_m_error_deg"] for r in fit_rows]),
         "fitted_fit": summary([r["fit_error_deg"] for r in fit_rows]),
         "dt_half": summary([r["delta_mesh37.5_dt0.5_deg"] for r in out_rows]),
@@ -104,9 +106,11 @@ def write_report(here: Path, rows: dict, extras: dict, read_results, machine: st
             f"{_fmt(r['delta_mesh15_deg'], '+.2f')} |")
     lines += ["", "| summary | mean abs [deg] | largest abs [deg] | rows |", "|---|---|---|---|"]
     names = {"held_out_theta_m": "held out, theta_m", "held_out_fit": "held out, mid-chord fit",
-             "held_out_dry_theta_m": "held out dry (POM, steel), theta_m",
+             "held_out_dry_theta_m": "held out dry, theta_m",
              "held_out_submerged_theta_m": "held out submerged, theta_m",
              "held_out_submerged_fit": "held out submerged, mid-chord fit",
+             "held_out_slow_theta_m": "held out at 5 and 10 rpm, theta_m",
+             "held_out_20_theta_m": "held out at 20 rpm, theta_m",
              "fitted_theta_m": "fitted rows, theta_m", "fitted_fit": "fitted rows, mid-chord fit",
              "dt_half": "change at dt/2 (theta_m)", "mesh50": "change at l/R 1/50 (theta_m)",
              "mesh15": "change at l/R 1/15 (theta_m)"}

@@ -15,6 +15,10 @@ Kinds:
 * ``convergence``: a regularisation or a guard whose value is chosen inside the range where the
   result no longer changes (the check is named).
 
+A key may hold one value per fluid state (``fluid.state``: gas or liquid): the end walls'
+friction, whose grain-wall contacts a liquid lubricates, is fitted apart on a dry and on a
+submerged row.
+
 Sensitivities are d(theta_m)/d(parameter) in degrees per unit of the parameter on 001's dry glass
 drum at 10 rpm, l/R = 1/37.5 (``validation/continuum_table1/README.md``, "Sensitivities").
 """
@@ -34,18 +38,33 @@ class Calibration:
     unit: str
     kind: Literal["fitted", "measured-property", "chosen", "convergence"]
     basis: str
+    #: the fluid state the value holds for (``fluid.state``); None: every case
+    fluid_state: Literal["gas", "liquid"] | None = None
+    #: the 001 Table I rows it was fitted on: (material, condition, rpm); empty unless fitted
+    rows: tuple[tuple[str, str, float], ...] = ()
 
+    @property
+    def label(self) -> str:
+        """The key, with the fluid state it holds for: ``model.continuum.end_wall_friction (liquid)``."""
+        return self.key if self.fluid_state is None else f"{self.key} ({self.fluid_state})"
 
-#: 001 Table I rows the fitted calibrations were fitted on: (material, condition, rpm)
-FITTED_ROWS: tuple[tuple[str, str, float], ...] = (("glass", "dry", 5.0), ("glass", "dry", 10.0), ("glass", "dry", 20.0))
 
 CALIBRATIONS: tuple[Calibration, ...] = (
     Calibration(
-        "model.continuum.end_wall_friction", 0.36, "-", "fitted",
-        "effective Coulomb coefficient mu_w K of the end walls (lateral-pressure coefficient K = 1: the "
-        "wall-normal stress is the isotropic granular pressure); fitted on 001 Table I dry glass at 5, 10 "
-        "and 20 rpm (theta_m, sigma = the table's scatter), l/R = 1/37.5, by `drumflow calibrate "
-        "examples/calibrate_continuum_end_walls.toml`",
+        "model.continuum.end_wall_friction", 0.354, "-", "fitted",
+        "effective Coulomb coefficient mu_w K of the end walls in a gas-filled drum (lateral-pressure "
+        "coefficient K = 1: the wall-normal stress is the isotropic granular pressure); fitted on 001 Table I "
+        "dry glass at 5 and 10 rpm (theta_m, sigma = the table's scatter), l/R = 1/37.5, by `drumflow "
+        "calibrate examples/calibrate_continuum_end_walls.toml`",
+        fluid_state="gas", rows=(("glass", "dry", 5.0), ("glass", "dry", 10.0)),
+    ),
+    Calibration(
+        "model.continuum.end_wall_friction", 0.264, "-", "fitted",
+        "effective Coulomb coefficient mu_w K of the end walls in a liquid-filled drum (the grain-wall "
+        "contacts lubricated; K = 1 as in a gas); fitted on 001 Table I submerged glass at 5 rpm (theta_m, "
+        "sigma = the table's scatter), l/R = 1/37.5, by `drumflow calibrate "
+        "examples/calibrate_continuum_end_walls_submerged.toml`",
+        fluid_state="liquid", rows=(("glass", "submerged", 5.0),),
     ),
     Calibration(
         "model.continuum.e_r_pa", 0.05, "Pa", "measured-property",
@@ -78,12 +97,21 @@ CALIBRATIONS: tuple[Calibration, ...] = (
     ),
 )
 
-_BY_KEY = {c.key: c for c in CALIBRATIONS}
+#: 001 Table I rows the fitted calibrations were fitted on: (material, condition, rpm)
+FITTED_ROWS: tuple[tuple[str, str, float], ...] = tuple(row for c in CALIBRATIONS for row in c.rows)
+
+_BY_KEY = {(c.key, c.fluid_state): c for c in CALIBRATIONS}
 
 
-def calibrated(key: str) -> float:
-    """The calibrated default of the case key ``key`` (e.g. ``"model.continuum.e_r_pa"``)."""
-    return _BY_KEY[key].value
+def calibrated(key: str, fluid_state: str | None = None) -> float:
+    """The calibrated default of the case key ``key`` (e.g. ``"model.continuum.e_r_pa"``); for a
+    key calibrated per fluid state, the value for ``fluid_state`` (``"gas"`` or ``"liquid"``)."""
+    found = _BY_KEY.get((key, None)) or _BY_KEY.get((key, fluid_state))
+    if found is None:
+        states = sorted(s for k, s in _BY_KEY if k == key and s is not None)
+        raise KeyError(f"{key}: calibrated per fluid state ({', '.join(states)}); give fluid_state"
+                       if states else f"{key}: not a calibrated key")
+    return found.value
 
 
 __all__ = ["CALIBRATIONS", "Calibration", "FITTED_ROWS", "calibrated"]

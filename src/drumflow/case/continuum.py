@@ -244,11 +244,13 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
         description="friction of the drum's flat end walls on the cross-section (Jop et al. 2005 side-wall "
         "term, docs/models/continuum-walls.md): coulomb, or none (an infinitely long drum)",
     )
-    end_wall_friction: float = Field(
-        calibrated("model.continuum.end_wall_friction"), ge=0, le=5,
+    end_wall_friction: float | None = Field(
+        None, ge=0, le=5,
         description="effective grain-end-wall friction coefficient mu_w K [-] (K = 1: the wall-normal stress is "
-        "the granular pressure); default: the calibrated value (drumflow.case.calibration: fitted on 001 Table I "
-        "dry glass at 5, 10, 20 rpm)",
+        "the granular pressure); default: the calibrated value for fluid.state (drumflow.case.calibration: "
+        f"gas {calibrated('model.continuum.end_wall_friction', 'gas'):g}, fitted on 001 Table I dry glass at 5 and "
+        f"10 rpm; liquid {calibrated('model.continuum.end_wall_friction', 'liquid'):g}, fitted on submerged glass "
+        "at 5 rpm)",
     )
     specularity: float = Field(0.1, ge=0, le=1, description="specularity coefficient of 002 eq 33 [-]")
     wall_friction: float | None = Field(

@@ -19,6 +19,7 @@ from __future__ import annotations
 import difflib
 import math
 from dataclasses import dataclass, fields, replace
+from typing import Literal
 
 #: Inertial number scale of mu(I) when a source does not give one (Jop, Forterre & Pouliquen 2006).
 DEFAULT_I0 = 0.279
@@ -80,11 +81,14 @@ class Material:
 
 @dataclass(frozen=True)
 class Fluid:
-    """An ambient (interstitial) fluid: density and dynamic viscosity, SI."""
+    """An ambient (interstitial) fluid: density, dynamic viscosity (SI) and state of matter. The
+    state picks the calibrations that differ between a gas-filled and a liquid-filled drum (the
+    end walls' friction, :mod:`drumflow.case.calibration`)."""
 
     name: str
     density_kg_m3: float
     viscosity_pa_s: float
+    state: Literal["gas", "liquid"]
     notes: str = ""
 
 
@@ -162,12 +166,14 @@ FLUIDS: dict[str, Fluid] = {
         name="air",
         density_kg_m3=1.19,
         viscosity_pa_s=1.82e-5,
+        state="gas",
         notes="dry air at 22 degC, 1 atm (the laboratory conditions of 001).",
     ),
     "water": Fluid(
         name="water",
         density_kg_m3=997.8,
         viscosity_pa_s=9.55e-4,
+        state="liquid",
         notes="water at 22 degC (the submerged runs of 001).",
     ),
 }

@@ -27,6 +27,7 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from drumflow.case import materials as lib
+from drumflow.case.calibration import calibrated
 from drumflow.case.continuum import ContinuumSettings  # lazy packages: no numba import
 from drumflow.case.dem import DemSettings
 from drumflow.core.constants import STANDARD_GRAVITY_M_S2
@@ -152,11 +153,15 @@ class FluidSection(_Section):
     name: str = Field("air", description=f"library fluid: {', '.join(lib.FLUIDS)}")
     density_kg_m3: float = Field(gt=0, description="fluid density rho_f [kg/m3]")
     viscosity_pa_s: float = Field(gt=0, description="dynamic viscosity [Pa s]")
+    state: Literal["gas", "liquid"] = Field(
+        description="gas or liquid; picks the calibrations that differ between them (the continuum end walls' "
+        "friction); default: the library fluid's"
+    )
 
     @model_validator(mode="before")
     @classmethod
     def _fill_from_library(cls, data: Any) -> Any:
-        return _with_library_values(data, "fluid", "air", lib.get_fluid, ("density_kg_m3", "viscosity_pa_s"))
+        return _with_library_values(data, "fluid", "air", lib.get_fluid, ("density_kg_m3", "viscosity_pa_s", "state"))
 
 
 class Operation(_Section):
@@ -268,7 +273,16 @@ class Case(_Section):
                     f"drum.radius_m = {self.drum.radius_m!r}"
                 )
         self._speed_a_stepping_model_can_run()
+        self._fill_the_fluid_state_calibrations()
         return self
+
+    def _fill_the_fluid_state_calibrations(self) -> None:
+        """The continuum end walls' friction, when not given, is the calibrated value for the
+        fluid's state (:mod:`drumflow.case.calibration`), written into the resolved case so that
+        its case.toml records the value the run used."""
+        continuum = self.model.continuum
+        if continuum is not None and continuum.end_wall_friction is None:
+            continuum.end_wall_friction = calibrated("model.continuum.end_wall_friction", self.fluid.state)
 
     def _speed_a_stepping_model_can_run(self) -> None:
         """Refuse, before any step, a speed far past centrifuging for the models that step in time

@@ -11,7 +11,7 @@ from drumflow.models.continuum import ContinuumSettings, build_closures
 from drumflow.models.continuum.closures.end_walls import CoulombEndWalls, NoEndWalls
 from drumflow.case.materials import get_fluid, get_material
 
-GLASS, AIR = get_material("glass"), get_fluid("air")
+GLASS, AIR, WATER = get_material("glass"), get_fluid("air"), get_fluid("water")
 
 
 def test_coefficient_and_force_match_hand_values():
@@ -38,13 +38,19 @@ def test_regularised_force_vanishes_with_the_relative_velocity():
 
 
 def test_settings_build_the_end_walls_from_the_calibration_and_the_drum_length():
-    """The default friction is the declared calibration (fitted on Table I), not the material's
-    particle-wall friction of the DEM; the length is the drum's."""
+    """The default friction is the declared calibration for the fluid's state (fitted on Table I:
+    a dry row for a gas, a submerged row for a liquid), not the material's particle-wall friction of
+    the DEM; a given value holds in any fluid; the length is the drum's."""
     cs = build_closures(ContinuumSettings(), GLASS, AIR, drum_length_m=0.03)
     assert isinstance(cs.end_walls, CoulombEndWalls)
-    assert (cs.end_walls.friction, cs.end_walls.length) == (calibrated("model.continuum.end_wall_friction"), 0.03)
-    cs = build_closures(ContinuumSettings(end_wall_friction=0.25), GLASS, AIR, drum_length_m=0.05)
-    assert (cs.end_walls.friction, cs.end_walls.length) == (0.25, 0.05)
+    assert (cs.end_walls.friction, cs.end_walls.length) == (calibrated("model.continuum.end_wall_friction", "gas"),
+                                                           0.03)
+    cs = build_closures(ContinuumSettings(), GLASS, WATER, drum_length_m=0.03)
+    assert cs.end_walls.friction == calibrated("model.continuum.end_wall_friction", "liquid")
+    assert cs.end_walls.friction != calibrated("model.continuum.end_wall_friction", "gas")
+    for fluid in (AIR, WATER):
+        cs = build_closures(ContinuumSettings(end_wall_friction=0.25), GLASS, fluid, drum_length_m=0.05)
+        assert (cs.end_walls.friction, cs.end_walls.length) == (0.25, 0.05)
     assert isinstance(build_closures(ContinuumSettings(end_walls="none"), GLASS, AIR, drum_length_m=0.03).end_walls,
                       NoEndWalls)
     # without a length (a bare cross-section) there is nothing to rub on

@@ -1,8 +1,10 @@
 """Two rows of 001 Table I that no calibration was fitted on, at the case defaults on 001's mesh
 (l/R = 1/37.5): the model's theta_m (001's definition, the largest local surface angle) lands within
 1 deg of what 001 measured. ``validation/continuum_table1/`` runs all 18 rows; these two are its
-guard in the default test run: a dry material other than the fitted glass, and a submerged row
-(the fluid coupling the dry fit does not see). Each run is 20-30 s on one core."""
+guard in the default test run: one material, neither fitted, in both fluids at 10 rpm -- steel, the
+densest grain, dry (the gas value of the end walls' friction, fitted on glass) and submerged (the
+liquid value, fitted on glass at 5 rpm, with the fluid's drag at twice that speed). The validation
+gives -0.08 and -0.72 deg. Each run is 20-30 s on one core."""
 
 from __future__ import annotations
 
@@ -14,7 +16,7 @@ from drumflow.case.calibration import FITTED_ROWS
 from drumflow.models.analytic.scaling import table_i_entry
 
 #: (material, condition, rpm) of the two held-out rows
-HELD_OUT_ROWS = (("steel", "dry", 10.0), ("glass", "submerged", 10.0))
+HELD_OUT_ROWS = (("steel", "dry", 10.0), ("steel", "submerged", 10.0))
 
 
 @pytest.mark.parametrize("material, condition, rpm", HELD_OUT_ROWS)

@@ -155,6 +155,9 @@ def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndar
                                   and sim < s.duration_s - 1e-9),
     }
     metrics.update(guard_counts(meta, avg_from))
+    end_wall_friction = getattr(solver.closures.end_walls, "friction", None)
+    if end_wall_friction is not None:  # the value the run used: given, or calibrated for fluid.state
+        metrics["end_wall_friction"] = float(end_wall_friction)
     if steady_from is not None:
         metrics["steady_from_s"] = float(steady_from)
         metrics["steady_detected_at_s"] = float(meta["steady_detected_s"])
