@@ -87,20 +87,17 @@ def case_dict(row: str, mesh: float, duration: float, dt_factor: float, sets: di
     }
 
 
-def window_study(folder: Path) -> dict:
-    """Max-local angle [deg] of the run's time-averaged steady surface for each window half-width."""
+def window_study(folder: Path, case, metrics: dict) -> dict:
+    """Max-local angle [deg] of the time-averaged steady surface of the run of ``case`` in
+    ``folder`` (its ``metrics``) for each window half-width."""
     import xarray as xr
 
-    from drumflow.case import build_case
-    from drumflow.case.schema import read_toml
     from drumflow.core.frames import DrumGeometry
     from drumflow.core.surface import max_local_angle
     from drumflow.measure.coarse_grain import bulk_solid_fraction
     from drumflow.measure.continuum import continuum_fields
     from drumflow.measure.surface import fit_chord, surface_heights
 
-    case = build_case(read_toml(folder / "case.toml"))
-    metrics = json.loads((folder / "metrics.json").read_text())
     d = case.material.particle_diameter_m
     with xr.open_dataset(folder / "fields.nc") as ds:
         ds = ds.sel(time=ds["time"] >= metrics.get("averaged_from_s", 0.0) - 1e-9).load()
@@ -155,7 +152,7 @@ def run_row(row: str, variant: str, mesh: float, duration: float, dt_factor: flo
         mass_drift=m.get("solid_mass_drift_relative"), cells=m.get("cells"),
     )
     rec.setdefault("wall_s", m.get("wall_time_s"))
-    rec["windows"] = json.dumps({k: round(v, 3) for k, v in window_study(folder).items()})
+    rec["windows"] = json.dumps({k: round(v, 3) for k, v in window_study(folder, case, m).items()})
     return rec
 
 

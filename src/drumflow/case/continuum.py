@@ -337,3 +337,10 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
                 f"output_interval_s ({self.output_interval_s}) exceeds duration_s ({self.duration_s})"
             )
         return self
+
+    def end_wall_friction_for(self, fluid_state: str) -> float:
+        """The end walls' friction a run in a fluid of ``fluid_state`` uses: the given value, else
+        the calibrated one for that state (:mod:`drumflow.case.calibration`)."""
+        if self.end_wall_friction is not None:
+            return self.end_wall_friction
+        return calibrated("model.continuum.end_wall_friction", fluid_state)

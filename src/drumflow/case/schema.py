@@ -27,7 +27,6 @@ import tomli_w
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator, model_validator
 
 from drumflow.case import materials as lib
-from drumflow.case.calibration import calibrated
 from drumflow.case.continuum import ContinuumSettings  # lazy packages: no numba import
 from drumflow.case.dem import DemSettings
 from drumflow.core.constants import STANDARD_GRAVITY_M_S2
@@ -281,8 +280,8 @@ class Case(_Section):
         fluid's state (:mod:`drumflow.case.calibration`), written into the resolved case so that
         its case.toml records the value the run used."""
         continuum = self.model.continuum
-        if continuum is not None and continuum.end_wall_friction is None:
-            continuum.end_wall_friction = calibrated("model.continuum.end_wall_friction", self.fluid.state)
+        if continuum is not None:
+            continuum.end_wall_friction = continuum.end_wall_friction_for(self.fluid.state)
 
     def _speed_a_stepping_model_can_run(self) -> None:
         """Refuse, before any step, a speed far past centrifuging for the models that step in time

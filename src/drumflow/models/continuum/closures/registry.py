@@ -16,7 +16,6 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-from drumflow.case.calibration import calibrated
 from drumflow.case.closure_registry import (
     CLOSURE_REGISTRY,
     closure_families,
@@ -98,8 +97,7 @@ def closure_inputs(settings, material, fluid, drum_length_m: float | None = None
         internal_friction_angle_deg=_friction_angle_deg(settings, material),
         wall_friction=_given(settings.wall_friction, material.wall_friction),
         wall_restitution=_given(settings.wall_restitution, e),
-        end_wall_friction=_given(settings.end_wall_friction,
-                                 calibrated("model.continuum.end_wall_friction", fluid.state)),
+        end_wall_friction=settings.end_wall_friction_for(fluid.state),
     )
     return inputs
 
