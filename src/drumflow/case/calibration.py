@@ -82,6 +82,21 @@ CALIBRATIONS: tuple[Calibration, ...] = (
         "shear as I -> 0); phi_c = phi_min = 0.57 diverges",
     ),
     Calibration(
+        "model.continuum.segregation_size_coefficient", 0.26, "-", "chosen",
+        "C_d of the size-segregation length S_d = C_d d_s ln(d_l/d_s): Schlick et al. 2015 (J. Fluid Mech. 765, "
+        "632), fitted there on DEM of bidisperse heap flows; not fitted to a drum",
+    ),
+    Calibration(
+        "model.continuum.segregation_density_coefficient", 0.081, "-", "chosen",
+        "C_rho of the density-segregation length S_rho = C_rho d ln(rho_h/rho_l): Xiao et al. 2016 (J. Fluid Mech. "
+        "809, 248), fitted there on DEM of density-bidisperse heap flows; not fitted to a drum",
+    ),
+    Calibration(
+        "model.continuum.mixing_diffusion_coefficient", 0.042, "-", "chosen",
+        "C_D of the shear-induced diffusivity D = C_D gamma_dot d_bar^2: Utter & Behringer 2004 (Phys. Rev. E 69, "
+        "031308), measured in a sheared Couette cell; the closure of Schlick et al. 2015",
+    ),
+    Calibration(
         "model.continuum.numerics.shear_rate_cap_factor", 10.0, "-", "convergence",
         "the closures see min(gamma_dot, factor sqrt(g/d)): a guard against Green-Gauss gradients in "
         "sliver cut cells, 7-25 times the flowing layer's shear rates; counted per run (guard_counts)",

@@ -209,6 +209,23 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
         "drumflow.case.calibration)"
     )
 
+    # --- binary mixtures: the segregation equation (docs/models/continuum-segregation.md) --------
+    segregation_size_coefficient: float = Field(
+        calibrated("model.continuum.segregation_size_coefficient"), ge=0, le=10,
+        description="C_d of the size-segregation length S_d = C_d d_s ln(d_l/d_s) [-]; default: Schlick et al. "
+        "2015's fit (a chosen calibration, drumflow.case.calibration); used with a [mixture]",
+    )
+    segregation_density_coefficient: float = Field(
+        calibrated("model.continuum.segregation_density_coefficient"), ge=0, le=10,
+        description="C_rho of the density-segregation length S_rho = C_rho d_bar ln(rho_h/rho_l) [-]; default: Xiao "
+        "et al. 2016's fit (chosen); used with a [mixture]",
+    )
+    mixing_diffusion_coefficient: float = Field(
+        calibrated("model.continuum.mixing_diffusion_coefficient"), ge=0, le=10,
+        description="C_D of the shear-induced diffusivity D = C_D gamma_dot d_bar^2 [-]; default: Utter & Behringer "
+        "2004's measurement (chosen); used with a [mixture]",
+    )
+
     # --- kinetic theory ---------------------------------------------------------------------------
     packing_limit: float = Field(
         0.635, gt=0.3, lt=0.75, description="phi_max of the radial distribution g0 (004 eq 14) [-]"

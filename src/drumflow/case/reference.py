@@ -21,6 +21,8 @@ _SECTIONS: list[tuple[str, type[BaseModel]]] = [
     ("drum", schema.Drum),
     ("material", schema.MaterialSection),
     ("fluid", schema.FluidSection),
+    ("mixture", schema.MixtureSection),
+    ("mixture.species", schema.SpeciesSection),
     ("operation", schema.Operation),
     ("model", schema.ModelSection),
     ("model.analytic", schema.AnalyticSettings),
@@ -62,7 +64,7 @@ def _bounds(field) -> str:
 
 
 def _default(section: str, name: str, field) -> str:
-    if section == "material" and name != "name":
+    if section in ("material", "mixture.species") and name not in ("name", "volume_fraction"):
         return "library"
     if section == "fluid" and name != "name":
         return "library"

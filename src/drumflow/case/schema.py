@@ -1,7 +1,8 @@
 """The case description: one schema for every model.
 
 A case has six sections -- ``[drum]``, ``[material]``, ``[fluid]``, ``[operation]``, ``[model]``,
-``[output]`` -- read from TOML, validated before any work and written back *resolved*: every default
+``[output]`` -- and, for a binary mixture, a seventh, ``[mixture]``, whose two species replace
+``[material]`` (:class:`MixtureSection`); read from TOML, validated before any work and written back *resolved*: every default
 filled in, the library material expanded field by field, so that the ``case.toml`` of a result folder
 says exactly what ran and reads back to the same case.
 
@@ -146,6 +147,57 @@ class MaterialSection(_Section):
         return self.particle_density_kg_m3 * self.packing_fraction
 
 
+#: models that take a binary mixture: the analytic model on the mixture's mean material (it says
+#: so in its result), the continuum model with the segregation equation (mu(I) only: the two-fluid
+#: kinetic theory of 002 eqs 21-28 is not built). The DEM does not take a [mixture] yet (its
+#: binary size distribution, model.dem.size_distribution, is one material in two sizes).
+MIXTURE_MODEL_KINDS = ("analytic", "continuum")
+#: the fields of a species that enter the mixture's mean material, volume-weighted
+_MEAN_FIELDS = ("particle_diameter_m", "particle_density_kg_m3", "packing_fraction", "mu_s", "mu_d",
+                "inertial_number_i0", "restitution_coefficient", "sliding_friction", "wall_friction",
+                "rolling_friction", "youngs_modulus_pa", "poisson_ratio")
+
+
+class SpeciesSection(MaterialSection):
+    """One species of a binary mixture (``[[mixture.species]]``): a library material with any field
+    overridden, as ``[material]``, and its share of the solids' volume."""
+
+    volume_fraction: float = Field(gt=0, lt=1, description="share of the solids' volume, in (0, 1)")
+
+
+class MixtureSection(_Section):
+    """A binary mixture (``[mixture]``): two species and how they are loaded. With it the case has
+    no ``[material]``: the models that see one material (the analytic model, the continuum
+    model's mixture momentum) take the mixture's mean material, every property the volume-weighted
+    mean of the species'; the continuum model transports the first species' share of the solids (the
+    segregation equation, docs/models/continuum-segregation.md)."""
+
+    species: list[SpeciesSection] = Field(description="the two species [[mixture.species]]")
+    initial_state: Literal["mixed", "layered", "side_by_side"] = Field(
+        "mixed", description="mixed (uniform), layered (the first species at the bottom) or side_by_side (the first "
+        "species at x < 0)"
+    )
+
+    @model_validator(mode="after")
+    def _two_species(self) -> "MixtureSection":
+        if len(self.species) != 2:
+            raise ValueError(f"mixture.species: {len(self.species)} species given; a mixture has exactly 2")
+        total = sum(s.volume_fraction for s in self.species)
+        if abs(total - 1.0) > 1e-9:
+            shown = " + ".join(f"{s.volume_fraction!r}" for s in self.species)
+            raise ValueError(f"mixture.species[*].volume_fraction = {shown} = {total!r}: must add up to 1")
+        return self
+
+    def mean_material(self) -> MaterialSection:
+        """The mixture's mean material: each property of :data:`_MEAN_FIELDS` the volume-fraction-
+        weighted mean of the species' (the mean diameter sum x_i d_i is the d-bar of the segregation
+        equation's diffusion), the internal friction angle atan of the mean (mu_s + mu_d)/2."""
+        x = [s.volume_fraction for s in self.species]
+        mean = {k: sum(xi * getattr(s, k) for xi, s in zip(x, self.species)) for k in _MEAN_FIELDS}
+        mean["internal_friction_angle_deg"] = math.degrees(math.atan(0.5 * (mean["mu_s"] + mean["mu_d"])))
+        return MaterialSection.model_construct(name="mixture", **mean)
+
+
 class FluidSection(_Section):
     """The ambient fluid filling the drum's pores: air for dry runs, water for submerged ones."""
 
@@ -248,9 +300,11 @@ class Case(_Section):
     operation: Operation = Field(default_factory=Operation)
     model: ModelSection = Field(default_factory=ModelSection)
     output: Output = Field(default_factory=Output)
+    mixture: MixtureSection | None = Field(None, description="a binary mixture [mixture]; replaces [material]")
 
     @model_validator(mode="after")
     def _consistent(self) -> "Case":
+        self._material_of_the_mixture()
         d = self.material.particle_diameter_m
         drum_diameter = 2.0 * self.drum.radius_m
         if d > MAX_PARTICLE_TO_DRUM_DIAMETER * drum_diameter:
@@ -274,6 +328,30 @@ class Case(_Section):
         self._speed_a_stepping_model_can_run()
         self._fill_the_fluid_state_calibrations()
         return self
+
+    def _material_of_the_mixture(self) -> None:
+        """With ``[mixture]``, ``material`` is the mixture's mean material (:meth:`MixtureSection.
+        mean_material`); a case may not give both, and only the models of
+        :data:`MIXTURE_MODEL_KINDS` take a mixture (the continuum model with mu(I))."""
+        if self.mixture is None:
+            return
+        if "material" in self.model_fields_set:
+            raise ValueError("material: given beside [mixture]; a mixture's material is its two species "
+                             "(mixture.species), give one of the two")
+        if self.model.kind not in MIXTURE_MODEL_KINDS:
+            raise ValueError(f"model.kind = {self.model.kind!r}: takes no mixture; a [mixture] runs on "
+                             f"{', '.join(MIXTURE_MODEL_KINDS)}")
+        continuum = self.model.continuum
+        if self.model.kind == "continuum" and continuum.solid_stress != "mu_i":
+            raise ValueError(f"model.continuum.solid_stress = {continuum.solid_stress!r}: a [mixture] runs with 'mu_i' "
+                             "and the segregation equation (the two-fluid kinetic theory of binary mixtures, "
+                             "002 eqs 21-28, is not built)")
+        for i, species in enumerate(self.mixture.species):
+            if self.fluid.density_kg_m3 >= species.particle_density_kg_m3:
+                raise ValueError(f"mixture.species[{i}].particle_density_kg_m3 = {species.particle_density_kg_m3!r}: "
+                                 f"must be above fluid.density_kg_m3 = {self.fluid.density_kg_m3!r} (grains "
+                                 "lighter than the fluid float)")
+        self.material = self.mixture.mean_material()
 
     def _fill_the_fluid_state_calibrations(self) -> None:
         """The continuum end walls' friction, when not given, is the calibrated value for the
@@ -303,8 +381,9 @@ class Case(_Section):
 
     # ------------------------------------------------------------------ conversions
     def to_dict(self) -> dict[str, Any]:
-        """The resolved case as plain data (absent optional inputs left out), ready for TOML."""
-        return self.model_dump(mode="json", exclude_none=True)
+        """The resolved case as plain data (absent optional inputs left out; with a mixture, its
+        species in place of the derived mean material), ready for TOML."""
+        return self.model_dump(mode="json", exclude_none=True, exclude={"material"} if self.mixture else None)
 
     def to_toml(self) -> str:
         """The resolved case as TOML text; :func:`load_case_text` of it gives this case back."""
@@ -352,7 +431,7 @@ def _format_error(err: dict) -> str:
     if err.get("type") == "missing":
         return f"{path}: required field missing"
     # messages raised by our own validators already name field and value
-    if msg.startswith(("material.", "fluid.", "drum.", "operation.", "model.", "output.", "unknown ")):
+    if msg.startswith(("material", "fluid.", "drum.", "operation.", "model.", "output.", "mixture.", "unknown ")):
         return msg
     value = err.get("input")
     shown = repr(value) if not isinstance(value, dict) else "{...}"

@@ -222,19 +222,33 @@ def linear_density_summary(frames: DrumFrames) -> dict:
     return {"rho_L_bins": int(len(z)), "rho_L_max_deviation": float(np.max(np.abs(rho - 1.0)))}
 
 
-def radial_segregation_index(position: np.ndarray, is_a: np.ndarray) -> float:
+def radial_segregation_index(position: np.ndarray, share_a: np.ndarray, weight: Optional[np.ndarray] = None) -> float:
     """Radial segregation of a binary mixture in the cross-section: I_r = (P_core - P) /
-    (min(1, 2P) - P), P the overall fraction of species A and P_core its fraction among the half of
-    the particles nearest (in x, y) to the bed's centroid. 0 random, 1 species A entirely in the core
-    (e.g. small or dense grains), negative when A gathers at the periphery (-P/(min(1,2P)-P) at most
-    when none of A is in the core)."""
-    P = float(is_a.mean())
-    if P in (0.0, 1.0):
+    (min(1, 2P) - P), P the overall fraction of species A and P_core its fraction in the core, the
+    half of the solids nearest (in x, y) to the bed's centroid. 0 random, 1 species A entirely in
+    the core (e.g. small or dense grains), negative when A gathers at the periphery
+    (-P/(min(1,2P)-P) at most when none of A is in the core).
+
+    One definition for every source: particles give ``share_a`` 1 or 0 (``is_a``) and no
+    ``weight`` (each counts once; the core is the half of them nearest the centroid); continuum
+    fields give each cell's share of A in its solids (``phi_a / phi``) and its solid volume as
+    ``weight`` (the core is the cells nearest the centroid that hold half the solids)."""
+    share = np.asarray(share_a, dtype=float)
+    w = np.ones(len(share)) if weight is None else np.asarray(weight, dtype=float)
+    total = float(w.sum())
+    if total <= 0.0:
+        return float("nan")
+    P = float(np.sum(w * share) / total)
+    if P <= 0.0 or P >= 1.0:
         return float("nan")
     xy = position[:, :2]
-    d2 = np.sum((xy - xy.mean(axis=0)) ** 2, axis=1)
-    core = np.argsort(d2, kind="stable")[: len(d2) // 2]
-    p_core = float(is_a[core].mean())
+    centroid = np.sum(xy * w[:, None], axis=0) / total
+    d2 = np.sum((xy - centroid) ** 2, axis=1)
+    order = np.argsort(d2, kind="stable")
+    core = order[np.cumsum(w[order]) <= 0.5 * total * (1.0 + 1e-12)]
+    if core.size == 0:
+        return float("nan")
+    p_core = float(np.sum(w[core] * share[core]) / np.sum(w[core]))
     return (p_core - P) / (min(1.0, 2.0 * P) - P)
 
 

@@ -242,6 +242,11 @@ def run_analytic(case: Case, log) -> ModelResult:
         if note:
             log.info(note)
     metrics = analytic_metrics(answers)
+    if getattr(case, "mixture", None) is not None:
+        note = ("a binary mixture: the analytic model gives the regime, angle and layer of the mixture's mean "
+                "material (volume-weighted species properties); it predicts no segregation")
+        log.info(note)
+        metrics["mixture"] = note
     m = case.material
     figures = {
         "regime_map": FigureRequest("analytic_regime_map", {

@@ -6,7 +6,8 @@ pressure [Pa] (per unit mixture area, the one definition of docs/models/continuu
 viscosity [Pa s], ``shear_rate`` ``sqrt(2 D':D')`` [1/s] of the solids, ``theta`` the granular
 temperature Theta [m^2/s^2] (kinetic theory; zeros otherwise), ``shear_rate_pressure`` the shear
 rate a rate-dependent solid pressure reads (``shear_rate`` relaxed over a short time; zeros until
-the first step). Face fields (layout of
+the first step), ``phi_a`` the solid fraction of a mixture's first species (zeros without
+a mixture; :mod:`.segregation`). Face fields (layout of
 :mod:`.operators`): ``usx, usy`` solid and ``ufx, ufy`` fluid normal velocities, which carry the
 fluxes. ``phi_f = 1 - phi`` is never stored.
 """
@@ -35,6 +36,7 @@ class Fields:
     ufy: np.ndarray
     theta: np.ndarray = None  # granular temperature [m^2/s^2]; None -> zeros of phi's shape
     shear_rate_pressure: np.ndarray = None  # [1/s]; None -> zeros of phi's shape
+    phi_a: np.ndarray = None  # solid fraction of a mixture's first species; None -> zeros
     time: float = 0.0
     steps: int = 0
 
@@ -43,6 +45,8 @@ class Fields:
             self.theta = np.zeros(np.shape(self.phi))
         if self.shear_rate_pressure is None:
             self.shear_rate_pressure = np.zeros(np.shape(self.phi))
+        if self.phi_a is None:
+            self.phi_a = np.zeros(np.shape(self.phi))
 
     @classmethod
     def zeros(cls, shape) -> "Fields":

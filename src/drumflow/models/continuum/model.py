@@ -47,6 +47,7 @@ import numpy as np
 from drumflow.case.continuum import ContinuumSettings
 from drumflow.core.surface import column_crossings, mid_chord_line
 from drumflow.models.continuum.setup import ContinuumRunError, Setup, build_solver
+from drumflow.models.continuum.segregation import initial_species_fraction
 from drumflow.models.continuum.solver import GUARDS
 
 #: solid fraction below which a cell counts as empty for the guard's speed check
@@ -68,6 +69,8 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "inertial_number": ("1", "inertial number I = gamma_dot d / sqrt(p_s / rho_s)"),
     "mu": ("1", "mu(I) friction coefficient"),
     "granular_temperature": ("m2 s-2", "granular temperature Theta"),
+    "solid_fraction_a": ("1", "solid volume fraction of the mixture's first species"),
+    "solid_fraction_b": ("1", "solid volume fraction of the mixture's second species"),
 }
 
 
@@ -155,6 +158,9 @@ def snapshot_arrays(solver) -> dict[str, np.ndarray]:
         out["mu"] = np.broadcast_to(diag["friction_coefficient"], g.shape)
     if "granular_temperature" in diag:
         out["granular_temperature"] = np.broadcast_to(diag["granular_temperature"], g.shape)
+    if solver.species is not None:
+        out["solid_fraction_a"] = st.phi_a
+        out["solid_fraction_b"] = st.phi - st.phi_a
     res = {}
     for k, v in out.items():
         v = np.asarray(v, dtype=float)
@@ -219,6 +225,10 @@ def restore_state(solver, arrays: dict[str, np.ndarray], source: str) -> None:
             # a checkpoint written before the granular temperature was a field: Theta = 0
             st.theta = np.zeros(st.phi.shape)
             continue
+        if f.name == "phi_a" and f.name not in arrays:
+            # written before mixtures: no species
+            st.phi_a = np.zeros(st.phi.shape)
+            continue
         if f.name == "shear_rate_pressure" and f.name not in arrays:
             # written before the relaxed shear rate: the pressure's shear rate is the shear rate
             st.shear_rate_pressure = arrays["shear_rate"].copy()
@@ -269,6 +279,14 @@ class ContinuumModel:
         s, solver, grid, case = self.settings, self.solver, self.grid, self.case
         y_exact, y_s, fill_real = snapped_surface_height(grid, case.operation.fill)
         initial_bed(solver, case, s.initial_motion)
+        if getattr(case, "mixture", None) is not None:
+            first = case.mixture.species[0]
+            solver.state.phi_a = initial_species_fraction(grid, solver.state.phi, first.volume_fraction,
+                                                          case.mixture.initial_state)
+            log.info(f"continuum: mixture {first.name} {1e3 * first.particle_diameter_m:.3g} mm / "
+                     f"{case.mixture.species[1].name} {1e3 * case.mixture.species[1].particle_diameter_m:.3g} mm, "
+                     f"{case.mixture.initial_state}; segregation length S = "
+                     f"{1e3 * solver.species.closure.segregation_length_m:.4g} mm (positive: the first species sinks)")
         filled = grid.active & (solver.state.phi > 0)
         phi_bulk = float(np.sum(solver.state.phi[filled] * grid.volume[filled]) / np.sum(grid.volume[filled]))
         log.info(f"continuum: bed at rest ({s.initial_motion}), surface at y = {1e3 * y_s:.3g} mm (exact segment "

@@ -173,6 +173,13 @@ def _fallback_factors(mass_g, inflow, outflow, vol_g, phi_max, rup, rlo):
 
 @njit(cache=True)
 def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
+    """:func:`bounded_update_with_fluxes` without the fluxes: ``(phi_new, min_factor)``."""
+    out, min_factor, _, _ = bounded_update_with_fluxes(phi, Fx, Fy, dt, volume, group, phi_max)
+    return out, min_factor
+
+
+@njit(cache=True)
+def bounded_update_with_fluxes(phi, Fx, Fy, dt, volume, group, phi_max):
     """``phi_new = phi - dt/V sum_f F_f n_f`` on merged cells (each group of cut cells shares one
     value, updated with the group volume), with face fluxes scaled down where needed so that
     ``0 <= phi_new <= phi_max``. Zalesak-type: a group over ``phi_max`` has its inflows scaled by
@@ -181,7 +188,8 @@ def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
     ``Out <= m`` cell by cell) guarantees the bounds. Conservative: every face flux leaves one group
     and enters another; there is no final clip (it would leak mass), so a bound can be passed by
     round-off only (``1e-14`` of a cell volume, the tolerance of the test). Returns
-    ``(phi_new, min_factor)``."""
+    ``(phi_new, min_factor, Fx_applied, Fy_applied)``, the last two the scaled face fluxes the
+    update applied."""
     ny, nx = phi.shape
     n = ny * nx
     vol_g, mass_g = _group_sums(phi, volume, group)
@@ -226,20 +234,29 @@ def bounded_update(phi, Fx, Fy, dt, volume, group, phi_max):
         if g >= 0:
             v = (mass_g[g] + inflow[g] - outflow[g]) / vol_g[g]
             out.flat[k] = v  # no clip: a clip would leak mass at round-off level every step
-    return out, min_factor
+    return out, min_factor, Fx * lx, Fy * ly
 
 
 @njit(cache=True)
 def advect(phi, Ux, Uy, ax, ay, h, dt, volume, group, phi_max, limited=True):
+    """:func:`advect_with_fluxes` without the fluxes: ``(phi_new, min_factor)``."""
+    out, min_factor, _, _, _, _, _ = advect_with_fluxes(phi, Ux, Uy, ax, ay, h, dt, volume, group, phi_max, limited)
+    return out, min_factor
+
+
+@njit(cache=True)
+def advect_with_fluxes(phi, Ux, Uy, ax, ay, h, dt, volume, group, phi_max, limited=True):
     """One SSP-RK2 (Heun) step of ``d phi/dt + div(phi U) = 0`` with frozen face velocities:
     ``phi1 = L(phi)``, ``phi_new = (phi + L(phi1))/2``; each stage bounded and conservative, so the
-    convex combination is too. Returns ``(phi_new, min_factor)``."""
+    convex combination is too. Returns ``(phi_new, min_factor, F1x, F1y, phi1, F2x, F2y)``: the
+    face fluxes [m^2/s] each stage applied (scaled by the limiter) and the first stage's fraction,
+    which a species carried by the solids follows stage by stage (:mod:`.segregation`)."""
     Fx, Fy = face_fluxes(phi, Ux, Uy, ax, ay, h, limited)
-    p1, f1 = bounded_update(phi, Fx, Fy, dt, volume, group, phi_max)
+    p1, f1, ax1, ay1 = bounded_update_with_fluxes(phi, Fx, Fy, dt, volume, group, phi_max)
     Fx, Fy = face_fluxes(p1, Ux, Uy, ax, ay, h, limited)
-    p2, f2 = bounded_update(p1, Fx, Fy, dt, volume, group, phi_max)
+    p2, f2, ax2, ay2 = bounded_update_with_fluxes(p1, Fx, Fy, dt, volume, group, phi_max)
     # merged groups: phi (if it came in unmerged) and p2 share group values
-    return group_mean(0.5 * (phi + p2), volume, group), min(f1, f2)
+    return group_mean(0.5 * (phi + p2), volume, group), min(f1, f2), ax1, ay1, p1, ax2, ay2
 
 
 # ------------------------------------------------------------------------------------------------

@@ -82,7 +82,13 @@ def _measurable(stacks: dict[str, np.ndarray], sel: np.ndarray, times: np.ndarra
             if k.startswith("velocity"):
                 a = np.where(dilute, np.nan, a)
             mvars[k] = (("time", "y", "x"), a)
-    return xr.Dataset(mvars, coords={"time": times[sel], "x": x, "y": y})
+    coords = {"time": times[sel], "x": x, "y": y}
+    if "solid_fraction_a" in stacks:
+        # a mixture's species over the whole run: segregation is measured from the start
+        for k in ("solid_fraction_a", "solid_fraction_b"):
+            mvars[k] = (("species_time", "y", "x"), stacks[k].astype(float))
+        coords["species_time"] = times
+    return xr.Dataset(mvars, coords=coords)
 
 
 def guard_counts(records: dict, averaged_from_s: float) -> dict:

@@ -13,6 +13,7 @@ from drumflow.case.continuum import CLOSURE_DEFAULTS, ContinuumSettings
 from drumflow.core.result import RunStopped
 from drumflow.models.continuum.closures.registry import build_closures
 from drumflow.models.continuum.grid import drum_grid
+from drumflow.models.continuum.segregation import SpeciesTransport, closure_of
 from drumflow.models.continuum.solver import ContinuumSolver, SolverOptions
 from drumflow.models.continuum.walls import WallMotion
 
@@ -89,5 +90,8 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
                                  options=solver_options(s, case))
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
+    if getattr(case, "mixture", None) is not None:
+        solver.species = SpeciesTransport(closure_of(case.mixture, s.segregation_size_coefficient,
+                                                     s.segregation_density_coefficient, s.mixing_diffusion_coefficient))
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))
     return Setup(solver, grid, closures, s, omega, g, limit)

@@ -37,7 +37,9 @@ def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, p
     lets a freshly sheared kinetic-theory bed dilate and slump, the second solve does not. The solves
     of the step and whether the last met the tolerance are kept on the solver
     (``last_pressure_solves``, ``last_pressure_residual``; a step whose last solve missed it is
-    counted in ``guard_counts["pressure_unconverged_steps"]``)."""
+    counted in ``guard_counts["pressure_unconverged_steps"]``). The face volumes the correction
+    moved over the step (``dt a_f D_f (dphi_a - dphi_b)``, +x / +y; None when it moved nothing)
+    are kept as ``last_pressure_face_volumes`` for a species carried by the solids."""
     s, g = solver.state, solver.grid
     act = g.active
     # cells below phi_cfl carry no solid stress (nor limit the step): no coupling through them,
@@ -70,6 +72,7 @@ def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, p
         Dy = np.where(g.ay > 0, phy * cpy * sy, 0.0)
         if not (Dx.any() or Dy.any()):
             solver.last_pressure_solves, solver.last_pressure_residual = it, 0.0
+            solver.last_pressure_face_volumes = None
             return phi_adv
         _, _, v = op.poisson_matrix(solver.index, g.ax, g.ay, Dx, Dy)
         A = solver._solid_pressure_solver.values(v * dt, V[act])
@@ -83,6 +86,9 @@ def implicit_pressure_correction(solver, phi, phi_adv, dt, cpx, cpy, phx, phy, p
         solver.guard_counts["pressure_unconverged_steps"] += 1
     solver.last_pressure_solves, solver.last_pressure_residual = it + 1, residual
     _correct_velocities(solver, incr, cpx, cpy, sx, sy, phx, phy, pfx, pfy)
+    # (V + dt L_D) incr = V (phi_adv - phi): the face volume from (j, i-1) to (j, i) is dt a D (incr_a - incr_b)
+    solver.last_pressure_face_volumes = (dt * g.ax * Dx * (np.roll(incr, 1, axis=1) - incr),
+                                         dt * g.ay * Dy * (np.roll(incr, 1, axis=0) - incr))
     return np.where(act, phi + incr, 0.0)
 
 

@@ -235,6 +235,9 @@ class ContinuumSolver:
         self.last_pressure_solves, self.last_pressure_residual = 0, 0.0
         self._stiffness_cache = None
         self._raw_pressure = None
+        #: a mixture's segregation equation (:class:`.segregation.SpeciesTransport`), or None
+        self.species = None
+        self.last_pressure_face_volumes = None
 
     # ------------------------------------------------------------------------------------------
     # set-up helpers
@@ -571,13 +574,17 @@ class ContinuumSolver:
         (Usx, Usy), (cpx, cpy) = project(self, dt, forces, star)
 
         # --- solid fraction -----------------------------------------------------------------------
-        phi_adv, self.last_limiter = op.advect(phi, Usx, Usy, g.ax, g.ay, g.h, dt, g.volume, g.group,
-                                               self.phi_max, o.limited)
+        phi_adv, self.last_limiter, *stages = op.advect_with_fluxes(phi, Usx, Usy, g.ax, g.ay, g.h, dt, g.volume,
+                                                                    g.group, self.phi_max, o.limited)
         self.guard_counts["bounded_flux_steps"] += int(self.last_limiter < 1.0)
+        phi_new = phi_adv
+        self.last_pressure_face_volumes = None
         if o.implicit_solid_pressure:
-            phi_adv = self._implicit_pressure_correction(phi, phi_adv, dt, cpx, cpy, forces.phx, forces.phy,
+            phi_new = self._implicit_pressure_correction(phi, phi_adv, dt, cpx, cpy, forces.phx, forces.phy,
                                                          forces.pfx, forces.pfy)
-        s.phi = phi_adv
+        s.phi = phi_new
+        if self.species is not None:  # a mixture's first species, carried by the same fluxes
+            s.phi_a = self.species.advance(self, phi, phi_adv, stages, self.last_pressure_face_volumes, dt)
         self._stop_solids_at_the_wall()
         self._relax_pressure_shear_rate(dt)
         if self._kt is not None and self._kt.temperature == "transport":
