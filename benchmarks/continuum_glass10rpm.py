@@ -3,7 +3,10 @@
 The built-in default case (R 75 mm, 2 mm glass beads of 2363 kg/m3 in air, 10 rpm, fill 0.25) on the
 continuum model on 001's converged mesh l/R = 1/37.5 (77 x 77 cells, 4,553 active; h = 2 mm), with
 the model's default closures: mu(I) (001 eqs 11-14, eq 11 + shear-induced pressure, Coulomb
-end-wall friction, Gidaspow drag), then kinetic theory + Schaeffer friction (``--closures``).
+end-wall friction, Gidaspow drag), then kinetic theory + Schaeffer friction, then mu(I) with a binary
+mixture on the segregation equation (``--closures``: ``mu_i_segregation``, glass beads of 1.5 and
+2.5 mm loaded mixed 50/50, whose mean material is the default's 2 mm glass: the same flow, plus
+the species transport).
 
 The bed starts at rest with the wall turning (``--start rest``), turning as a solid body
 (``--start rolling``), or at rest and run untimed for ``--settle`` simulated seconds (default 1.5 s)
@@ -43,12 +46,22 @@ def cpu_model() -> str:
     return platform.processor() or platform.machine()
 
 
-def make_case(cell_size_over_radius: float, solid_stress: str = "mu_i"):
-    """The default drum on the continuum model with the default closures of ``solid_stress``."""
+#: the benchmark's mixture: 50/50 glass of 1.5 and 2.5 mm, mean diameter the default's 2 mm
+MIXTURE = {"species": [{"name": "glass", "particle_diameter_m": 1.5e-3, "volume_fraction": 0.5},
+                       {"name": "glass", "particle_diameter_m": 2.5e-3, "volume_fraction": 0.5}]}
+
+
+def make_case(cell_size_over_radius: float, closures: str = "mu_i"):
+    """The default drum on the continuum model with the default closures of ``closures``
+    (``mu_i_segregation``: mu(I) with :data:`MIXTURE`)."""
     from drumflow.case import build_case
 
+    solid_stress = "mu_i" if closures == "mu_i_segregation" else closures
     cont = {"cell_size_over_radius": cell_size_over_radius, "solid_stress": solid_stress, "progress": False}
-    return build_case({"model": {"kind": "continuum", "continuum": cont}, "output": {"figures": False}})
+    data = {"model": {"kind": "continuum", "continuum": cont}, "output": {"figures": False}}
+    if closures == "mu_i_segregation":
+        data["mixture"] = MIXTURE
+    return build_case(data)
 
 
 def timed(solver, steps: int) -> tuple[float, float]:
@@ -60,15 +73,17 @@ def timed(solver, steps: int) -> tuple[float, float]:
     return time.perf_counter() - t0, sim
 
 
-def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
+def bench_closure(closures: str, lr: float, args) -> dict | None:
     """Time one closure set; None (with the reason printed) when the solver refuses it."""
     import numba
     import numpy as np
 
     from drumflow.models.continuum.model import ContinuumRunError, build_solver, initial_bed, settings_of
+    from drumflow.models.continuum.segregation import initial_species_fraction
 
-    case = make_case(lr, solid_stress)
+    case = make_case(lr, closures)
     s = settings_of(case)
+    solid_stress = s.solid_stress
     try:
         setup = build_solver(case, s)
     except ContinuumRunError as exc:
@@ -76,6 +91,8 @@ def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
         return None
     solver, grid = setup.solver, setup.grid
     fill, _ = initial_bed(solver, case, "rigid" if args.start == "rolling" else "rest")
+    if case.mixture is not None:
+        solver.state.phi_a = initial_species_fraction(grid, solver.state.phi, 0.5, "mixed")
     if args.start == "steady":
         import numba as _numba
         _numba.set_num_threads(1)
@@ -89,6 +106,8 @@ def bench_closure(solid_stress: str, lr: float, args) -> dict | None:
     else:
         closure = f"kinetic_theory/{s.frictional}/theta={s.granular_temperature}/drag={s.drag}"
     closure += f"/stress_solve={s.numerics.stress_solve}/acoustic_courant={solver.opt.acoustic_courant_implicit:g}"
+    if case.mixture is not None:
+        closure += "/mixture=glass_1.5+2.5mm_segregation"
     print(f"case: glass10rpm, closure {closure}, start {args.start}, mesh l/R = 1/{case.drum.radius_m / grid.h:.4g} "
           f"(h = {1e3 * grid.h:.3g} mm), {grid.nx} x {grid.ny} cells, {grid.n_active} active, fill {fill:.4f}")
     numba.set_num_threads(1)
@@ -116,7 +135,8 @@ def main(argv=None) -> int:
     p.add_argument("--steps", type=int, default=200, help="timed steps per thread count (default 200)")
     p.add_argument("--warmup", type=int, default=20, help="untimed steps first (default 20)")
     p.add_argument("--quick", action="store_true", help="l/R = 1/10, 20 steps, 5 warm-up steps (a smoke test)")
-    p.add_argument("--closures", nargs="+", choices=("mu_i", "kinetic_theory"), default=["mu_i", "kinetic_theory"])
+    p.add_argument("--closures", nargs="+", choices=("mu_i", "kinetic_theory", "mu_i_segregation"),
+                   default=["mu_i", "kinetic_theory", "mu_i_segregation"])
     p.add_argument("--start", choices=("rest", "rolling", "steady"), default="rest",
                    help="bed at rest with the wall turning, turning with the drum as a solid body, or at rest "
                         "and run --settle simulated seconds into its steady rolling first")

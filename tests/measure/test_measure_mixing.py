@@ -136,3 +136,32 @@ def test_striations_of_layers_parallel_to_the_surface(band):
     assert segregated["count"] == 2
     mixed = striations(f.position, np.random.default_rng(1).uniform(size=f.n) < 0.5, 0.075, 0.002)
     assert mixed["median_width_m"] < 0.5 * band  # random: many small specks, no layers
+
+
+def test_particles_and_their_coarse_grained_fields_give_one_segregation_measure():
+    """The same core of species A (the inner half of the radius, P = 1/4) measured from particles
+    (each weighted by its volume) and from the species' coarse-grained solid fractions on the
+    measurement grid (the continuum path, segregation_of_fields): the radial index agrees to 0.03,
+    and along a normal through the centre of a horizontal surface at y = 0 the share of A is 1 in
+    the core (depth below R/2) and 0 beyond it."""
+    from drumflow.core.surface import chord_of_line
+    from drumflow.measure.coarse_grain import CrossSectionGrid
+    from drumflow.measure.mixing import radial_segregation_index, segregation_of_fields, species_fractions
+
+    rng = np.random.default_rng(3)
+    R, n = 0.05, 40000
+    r = R * np.sqrt(rng.uniform(size=n))
+    ang = rng.uniform(np.pi, 2 * np.pi, n)  # the lower half disk: a bed below y = 0
+    pos = np.column_stack([r * np.cos(ang), r * np.sin(ang), rng.uniform(0, 0.01, n)])
+    radius = np.full(n, 0.5e-3)
+    is_a = r < 0.5 * R
+    frame = make_frame(0.0, None, pos, radius=radius, type_=np.where(is_a, 1, 2))
+    particles = radial_segregation_index(pos, is_a, frame.volume)
+    grid = CrossSectionGrid(R, 1e-3)
+    pa, pb = species_fractions(frame, is_a, grid, 1e-3, 0.01)
+    fields = segregation_of_fields(pa[None], pb[None], grid, np.zeros(1), chord_of_line(0.0, 0.0, R))
+    assert fields["radial_segregation_final"] == pytest.approx(particles, abs=0.03)
+    along = fields["share_a_along_centre_normal"]
+    depth, share = np.array(along["depth_m"]), np.array(along["share_a"])
+    assert np.all(share[(depth > 0.005) & (depth < 0.02)] > 0.95)
+    assert np.all(share[(depth > 0.03) & (depth < 0.045)] < 0.05)

@@ -147,11 +147,6 @@ class MaterialSection(_Section):
         return self.particle_density_kg_m3 * self.packing_fraction
 
 
-#: models that take a binary mixture: the analytic model on the mixture's mean material (it says
-#: so in its result), the continuum model with the segregation equation (mu(I) only: the two-fluid
-#: kinetic theory of 002 eqs 21-28 is not built). The DEM does not take a [mixture] yet (its
-#: binary size distribution, model.dem.size_distribution, is one material in two sizes).
-MIXTURE_MODEL_KINDS = ("analytic", "continuum")
 #: the fields of a species that enter the mixture's mean material, volume-weighted
 _MEAN_FIELDS = ("particle_diameter_m", "particle_density_kg_m3", "packing_fraction", "mu_s", "mu_d",
                 "inertial_number_i0", "restitution_coefficient", "sliding_friction", "wall_friction",
@@ -170,7 +165,8 @@ class MixtureSection(_Section):
     no ``[material]``: the models that see one material (the analytic model, the continuum
     model's mixture momentum) take the mixture's mean material, every property the volume-weighted
     mean of the species'; the continuum model transports the first species' share of the solids (the
-    segregation equation, docs/models/continuum-segregation.md)."""
+    segregation equation, docs/models/continuum-segregation.md); the DEM gives each particle its
+    species' diameter and density and tags it by species (0 the first)."""
 
     species: list[SpeciesSection] = Field(description="the two species [[mixture.species]]")
     initial_state: Literal["mixed", "layered", "side_by_side"] = Field(
@@ -331,21 +327,29 @@ class Case(_Section):
 
     def _material_of_the_mixture(self) -> None:
         """With ``[mixture]``, ``material`` is the mixture's mean material (:meth:`MixtureSection.
-        mean_material`); a case may not give both, and only the models of
-        :data:`MIXTURE_MODEL_KINDS` take a mixture (the continuum model with mu(I))."""
+        mean_material`); a case may not give both. Every model takes a mixture: the analytic model
+        on the mean material (it says so in its result), the continuum model with mu(I) and the
+        segregation equation (the two-fluid kinetic theory of 002 eqs 21-28 is not built), the DEM
+        with each particle its species' size and density (contact properties the mean material's),
+        poured mixed or layered."""
         if self.mixture is None:
             return
         if "material" in self.model_fields_set:
             raise ValueError("material: given beside [mixture]; a mixture's material is its two species "
                              "(mixture.species), give one of the two")
-        if self.model.kind not in MIXTURE_MODEL_KINDS:
-            raise ValueError(f"model.kind = {self.model.kind!r}: takes no mixture; a [mixture] runs on "
-                             f"{', '.join(MIXTURE_MODEL_KINDS)}")
         continuum = self.model.continuum
         if self.model.kind == "continuum" and continuum.solid_stress != "mu_i":
             raise ValueError(f"model.continuum.solid_stress = {continuum.solid_stress!r}: a [mixture] runs with 'mu_i' "
                              "and the segregation equation (the two-fluid kinetic theory of binary mixtures, "
                              "002 eqs 21-28, is not built)")
+        dem = self.model.dem
+        if self.model.kind == "dem":
+            if dem.size_distribution.kind != "monodisperse":
+                raise ValueError(f"model.dem.size_distribution.kind = {dem.size_distribution.kind!r}: a [mixture] gives "
+                                 "each species its own diameter; allowed with it: 'monodisperse'")
+            if self.mixture.initial_state == "side_by_side":
+                raise ValueError("mixture.initial_state = 'side_by_side': the DEM pours a mixture 'mixed' or "
+                                 "'layered' (the first species first)")
         for i, species in enumerate(self.mixture.species):
             if self.fluid.density_kg_m3 >= species.particle_density_kg_m3:
                 raise ValueError(f"mixture.species[{i}].particle_density_kg_m3 = {species.particle_density_kg_m3!r}: "

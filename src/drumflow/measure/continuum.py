@@ -39,7 +39,7 @@ from drumflow.core import numbers
 from drumflow.core.frames import DrumGeometry
 from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION, CrossSectionFields, CrossSectionGrid, bulk_solid_fraction, shear_rate
 from drumflow.measure.layer import measure_layer
-from drumflow.measure.mixing import radial_segregation_index
+from drumflow.measure.mixing import segregation_of_fields
 from drumflow.measure.regime import detect_regime
 from drumflow.measure.result import Measurement, dimensionless_groups
 from drumflow.measure.surface import measure_surface
@@ -117,37 +117,6 @@ def grid_mixing_index(phi_a: np.ndarray, phi_b: np.ndarray) -> dict:
     s2 = float(np.sum(ww * (c - P) ** 2) / np.sum(ww))
     return {"lacey": 1 - s2 / s0 if s0 > 0 else float("nan"),
             "rose": 1 - math.sqrt(s2 / s0) if s0 > 0 else float("nan"), "fraction_a": P, "cells": int(sel.sum())}
-
-
-def segregation_of_fields(phi_a: np.ndarray, phi_b: np.ndarray, grid: CrossSectionGrid, times: np.ndarray,
-                          chord=None) -> dict:
-    """Segregation of two solid phases ``(T, n, n)`` on ``grid`` over ``times``: the radial
-    segregation index of every frame (:func:`drumflow.measure.mixing.radial_segregation_index`,
-    the cells' share of A weighted by their solids), and, given the surface ``chord``, the share of
-    A in the last frame along the line through the drum centre normal to the surface (depth below
-    the surface [m], sampled every cell)."""
-    c = grid.centers
-    X, Y = np.meshgrid(c, c, indexing="ij")
-    xy = np.stack([X.ravel(), Y.ravel()], 1)
-    index = []
-    for pa, pb in zip(phi_a, phi_b):
-        w = (pa + pb).ravel()
-        sel = w > EMPTY_SOLID_FRACTION
-        index.append(radial_segregation_index(xy[sel], pa.ravel()[sel] / w[sel], w[sel]))
-    out = {"radial_segregation_final": float(index[-1]),
-           "radial_segregation_series": {"time_s": [float(x) for x in times[: len(index)]],
-                                         "index": [float(x) for x in index]}}
-    if chord is not None:
-        nrm = np.array([-math.sin(math.atan(chord.slope)), math.cos(math.atan(chord.slope))])
-        s0 = chord.intercept * math.cos(math.atan(chord.slope))  # the surface point s0 n on the centre normal
-        depth = np.arange(0.0, s0 + grid.radius_m, grid.cell_m)
-        pts = (s0 - depth)[:, None] * nrm[None, :]
-        sample = RegularGridInterpolator((c, c), phi_a[-1], bounds_error=False, fill_value=0.0)(pts)
-        total = sample + RegularGridInterpolator((c, c), phi_b[-1], bounds_error=False, fill_value=0.0)(pts)
-        ok = total > EMPTY_SOLID_FRACTION
-        out["share_a_along_centre_normal"] = {"depth_m": depth[ok].tolist(),
-                                               "share_a": (sample[ok] / total[ok]).tolist()}
-    return out
 
 
 def pore_pressure_curve(phi: np.ndarray, pore: np.ndarray, case, omega: float, bin_width: float = 0.02):

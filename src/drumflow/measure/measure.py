@@ -109,7 +109,7 @@ def analyse_particles(source: ParticleFrames, geometry: DrumGeometry, cell_m: fl
     if reg.regime == "slumping":
         _slumping(meas, m, seconds)
     if tags:
-        mix = mixing.analyse_mixing(frames)
+        mix = mixing.analyse_mixing(frames, chord=surf.chord if surf is not None else None, grid=fields.grid)
         if mix is not None:
             m["mixing"] = mix.summary()
             if not seconds:  # times are step numbers: no rates or times in seconds

@@ -31,9 +31,10 @@ from typing import Optional
 
 import numpy as np
 from scipy import ndimage
+from scipy.interpolate import RegularGridInterpolator
 from scipy.spatial import cKDTree
 
-from drumflow.measure.coarse_grain import axial_profiles
+from drumflow.measure.coarse_grain import EMPTY_SOLID_FRACTION as _EMPTY, axial_profiles, default_kernel_width
 from drumflow.core.frames import DrumFrames
 
 NN_NEIGHBOURS = 15
@@ -136,6 +137,8 @@ class MixingResult:
     axial_fraction_a: np.ndarray  # (T, nbins)
     interface_z: float
     dispersion: Optional[tuple[float, np.ndarray, np.ndarray]]
+    #: the share of A against depth along the centre normal to the surface (last frame), or None
+    share_along_centre_normal: Optional[dict] = None
 
     def summary(self) -> dict:
         out = {
@@ -147,8 +150,12 @@ class MixingResult:
             "neighbour_index_final": float(self.neighbour[-1]),
             "neighbour_count": NN_NEIGHBOURS,
             "radial_segregation_final": float(self.radial[-1]),
+            "radial_segregation_series": {"time_s": [float(x) for x in self.times],
+                                          "index": [float(x) for x in self.radial]},
             "striations_final": self.striations_final,
         }
+        if self.share_along_centre_normal is not None:
+            out["share_a_along_centre_normal"] = self.share_along_centre_normal
         t90 = time_to_reach(self.times, self.lacey, 0.9)
         if t90 is not None:
             out["t90_s"] = t90
@@ -171,8 +178,13 @@ def time_to_reach(times: np.ndarray, values: np.ndarray, level: float) -> Option
     return float(t[k - 1] + (t[k] - t[k - 1]) * (level - a) / (b - a))
 
 
-def analyse_mixing(frames: DrumFrames, cell_m: Optional[float] = None) -> Optional[MixingResult]:
-    """Mixing of species A (the lowest type) with the rest over time; None with one species."""
+def analyse_mixing(frames: DrumFrames, cell_m: Optional[float] = None, chord=None,
+                   grid=None) -> Optional[MixingResult]:
+    """Mixing of species A (the lowest type) with the rest over time; None with one species. The
+    radial segregation index weighs each particle by its volume (the solids, as for fields); with
+    the surface ``chord`` and the coarse-graining ``grid``, the share of A along the centre normal
+    to the surface of the last frame (:func:`segregation_of_fields`; one frame's kernel,
+    :func:`~drumflow.measure.coarse_grain.default_kernel_width`)."""
     types = np.unique(np.concatenate([f.type for f in frames.frames]))
     if len(types) < 2:
         return None
@@ -187,7 +199,7 @@ def analyse_mixing(frames: DrumFrames, cell_m: Optional[float] = None) -> Option
         unc.append(res.uncorrected)
         ns.append(res.sample_size_mean)
         nn.append(neighbour_index(f.position, is_a))
-        rad.append(radial_segregation_index(f.position, is_a))
+        rad.append(radial_segregation_index(f.position, is_a, f.volume))
     z, counts, tys, by_type = axial_profiles(frames)
     with np.errstate(invalid="ignore", divide="ignore"):
         frac = by_type[:, 0, :] / counts
@@ -201,8 +213,13 @@ def analyse_mixing(frames: DrumFrames, cell_m: Optional[float] = None) -> Option
         zi = float(zz[k] + (zz[k + 1] - zz[k]) * (0.5 - ff[k]) / (ff[k + 1] - ff[k]))
     last = frames.frames[-1]
     stri = striations(last.position, last.type == a_type, frames.geometry.radius_m, 2.0 * r)
+    along = None
+    if chord is not None and grid is not None:
+        width = default_kernel_width(2.0 * r, frames.axial_length_m, 1)
+        pa, pb = species_fractions(last, last.type == a_type, grid, width, frames.axial_length_m)
+        along = segregation_of_fields(pa[None], pb[None], grid, frames.times[-1:], chord).get("share_a_along_centre_normal")
     return MixingResult(frames.times, np.array(lac), np.array(unc), np.array(ns), np.array(nn), cell,
-                        np.array(rad), stri, z, frac, zi, axial_dispersion(frames))
+                        np.array(rad), stri, z, frac, zi, axial_dispersion(frames), along)
 
 
 def mixing_summary(frames: DrumFrames) -> Optional[dict]:
@@ -250,6 +267,53 @@ def radial_segregation_index(position: np.ndarray, share_a: np.ndarray, weight: 
         return float("nan")
     p_core = float(np.sum(w[core] * share[core]) / np.sum(w[core]))
     return (p_core - P) / (min(1.0, 2.0 * P) - P)
+
+
+def segregation_of_fields(phi_a: np.ndarray, phi_b: np.ndarray, grid, times: np.ndarray,
+                          chord=None) -> dict:
+    """Segregation of two solid phases ``(T, n, n)`` on a :class:`~drumflow.measure.coarse_grain.
+    CrossSectionGrid` over ``times``: the radial segregation index of every frame
+    (:func:`radial_segregation_index`, the cells' share of A weighted by their solids), and, given
+    the surface ``chord``, the share of A in the last frame along the line through the drum centre
+    normal to the surface (depth below the surface [m], sampled every cell). Continuum fields give
+    their phases; particles give their species' coarse-grained volumes
+    (:func:`species_fractions`)."""
+    c = grid.centers
+    X, Y = np.meshgrid(c, c, indexing="ij")
+    xy = np.stack([X.ravel(), Y.ravel()], 1)
+    index = []
+    for pa, pb in zip(phi_a, phi_b):
+        w = (pa + pb).ravel()
+        sel = w > _EMPTY
+        index.append(radial_segregation_index(xy[sel], pa.ravel()[sel] / w[sel], w[sel]))
+    out = {"radial_segregation_final": float(index[-1]),
+           "radial_segregation_series": {"time_s": [float(x) for x in times[: len(index)]],
+                                         "index": [float(x) for x in index]}}
+    if chord is not None:
+        nrm = np.array([-math.sin(math.atan(chord.slope)), math.cos(math.atan(chord.slope))])
+        s0 = chord.intercept * math.cos(math.atan(chord.slope))  # the surface point s0 n on the centre normal
+        depth = np.arange(0.0, s0 + grid.radius_m, grid.cell_m)
+        pts = (s0 - depth)[:, None] * nrm[None, :]
+        sample = RegularGridInterpolator((c, c), phi_a[-1], bounds_error=False, fill_value=0.0)(pts)
+        total = sample + RegularGridInterpolator((c, c), phi_b[-1], bounds_error=False, fill_value=0.0)(pts)
+        ok = total > _EMPTY
+        out["share_a_along_centre_normal"] = {"depth_m": depth[ok].tolist(),
+                                               "share_a": (sample[ok] / total[ok]).tolist()}
+    return out
+
+
+def species_fractions(frame, is_a: np.ndarray, grid, kernel_width_m: float, axial_length_m: float):
+    """(phi_a, phi_b) of one particle frame on ``grid``: each species' particle volumes binned by
+    centre and smoothed with a Gaussian of ``kernel_width_m``, as the coarse graining of the solid
+    fraction (:func:`drumflow.measure.coarse_grain.coarse_grain`)."""
+    n = grid.n
+    c = grid.cell_index(frame.position[:, 0], frame.position[:, 1])
+    cell_volume = grid.cell_m**2 * axial_length_m
+    out = []
+    for sel in (is_a, ~is_a):
+        v = np.bincount(c[sel], frame.volume[sel], n * n).reshape(n, n)
+        out.append(ndimage.gaussian_filter(v, kernel_width_m / grid.cell_m, mode="constant", truncate=3.0) / cell_volume)
+    return out[0], out[1]
 
 
 def striations(position: np.ndarray, is_a: np.ndarray, radius_m: float, particle_diameter_m: float,

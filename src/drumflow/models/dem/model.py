@@ -70,12 +70,19 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
     mur_w = s.wall_rolling_friction if s.wall_rolling_friction is not None else mat.rolling_friction
     pw = pack_parameters(restitution=e_w, friction=mat.wall_friction, rolling_friction=mur_w, wall=True, **common)
     d_min = d * (1.0 - 2 * s.size_distribution.relative_std if s.size_distribution.kind == "normal" else 1.0)
+    mixture = getattr(case, "mixture", None)
+    rho_min = rho
+    if mixture is not None:  # the shortest contact: the smallest, and for Hertz the lightest, species
+        d_min = min(sp.particle_diameter_m for sp in mixture.species)
+        rho_min = min(sp.particle_density_kg_m3 for sp in mixture.species)
     if s.normal_law == "hertz":
-        t_ref = rayleigh_time(0.5 * d_min, rho, mat.youngs_modulus_pa / (2 * (1 + mat.poisson_ratio)), mat.poisson_ratio)
+        t_ref = rayleigh_time(0.5 * d_min, rho_min, mat.youngs_modulus_pa / (2 * (1 + mat.poisson_ratio)),
+                              mat.poisson_ratio)
         name = "Rayleigh time"
         dt_max, limit_text = t_ref, "one Rayleigh time of the smallest sphere"
     else:
-        m_min = rho * math.pi / 6.0 * d_min**3
+        m_min = (rho * math.pi / 6.0 * d_min**3 if mixture is None else
+                 min(sp.particle_density_kg_m3 * math.pi / 6.0 * sp.particle_diameter_m**3 for sp in mixture.species))
         zeta = linear_damping_ratio(mat.restitution_coefficient)
         t_ref = linear_contact_time(k1, 0.5 * m_min, zeta)
         name = "linear contact time"
@@ -109,16 +116,37 @@ def build_setup(case, s: DemSettings, log=None, omega: float | None = None) -> S
     return Setup(cfg, dt, t_ref, name, k1)
 
 
-def charge_diameters(case, s: DemSettings, rng: np.random.Generator) -> np.ndarray:
-    """The diameters of the charge: the settings' particle count or mass, else the case's fill."""
+def charge(case, s: DemSettings, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(diameters, species, densities) of the charge: the settings' particle count or mass, else
+    the case's fill. Without a ``[mixture]`` one species of the case's material; with one, each
+    species takes its volume fraction of the charge's solid volume (of the particle count, in the
+    proportion that gives those volumes), species 0 the first of ``[mixture]``, in random order."""
     mat = case.material
+    mixture = getattr(case, "mixture", None)
     if s.particle_count is not None:
-        return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, count=s.particle_count)
-    if s.fill_mass_kg is not None:
-        return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng,
-                                  total_volume=s.fill_mass_kg / mat.particle_density_kg_m3)
-    vol = fill_volume(case.operation.fill, case.drum.radius_m, case.drum.length_m, mat.packing_fraction)
-    return particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, total_volume=vol)
+        volume = None
+    elif s.fill_mass_kg is not None:
+        volume = s.fill_mass_kg / mat.particle_density_kg_m3
+    else:
+        volume = fill_volume(case.operation.fill, case.drum.radius_m, case.drum.length_m, mat.packing_fraction)
+    if mixture is None:
+        if volume is None:
+            diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, count=s.particle_count)
+        else:
+            diam = particle_diameters(s.size_distribution, mat.particle_diameter_m, rng, total_volume=volume)
+        return diam, np.zeros(diam.size, np.int32), np.full(diam.size, mat.particle_density_kg_m3)
+    sphere = np.array([math.pi / 6.0 * sp.particle_diameter_m**3 for sp in mixture.species])
+    share = np.array([sp.volume_fraction for sp in mixture.species])
+    if volume is None:  # n_i proportional to x_i / v_i, summing to the count
+        weights = share / sphere
+        counts = np.floor(s.particle_count * weights / weights.sum()).astype(int)
+        counts[0] += s.particle_count - int(counts.sum())
+    else:
+        counts = np.maximum(np.round(volume * share / sphere).astype(int), 1)
+    species = rng.permutation(np.repeat(np.arange(2, dtype=np.int32), counts))
+    diam = np.array([sp.particle_diameter_m for sp in mixture.species])[species]
+    rho = np.array([sp.particle_density_kg_m3 for sp in mixture.species])[species]
+    return diam, species, rho
 
 
 def _gas(case, s: DemSettings, diam: np.ndarray, rng: np.random.Generator, obstacles=None):
@@ -136,12 +164,11 @@ def initial_state(case, s: DemSettings) -> ParticleState:
     """Sizes and non-overlapping positions in the lower drum, in one pour (see :mod:`.fill`);
     :class:`FillError` when the drum does not take the charge in one pour."""
     rng = np.random.default_rng(s.random_seed)
-    diam = charge_diameters(case, s, rng)
+    diam, species, rho = charge(case, s, rng)
     pos, placed = _gas(case, s, diam, rng)
     if not placed.all():
         raise FillError(f"cannot place {diam.size} particles in one pour: the drum took {int(placed.sum())}")
-    return ParticleState.from_spheres(pos, 0.5 * diam, case.material.particle_density_kg_m3,
-                                      velocity=_small_speeds(case, rng, diam.size))
+    return ParticleState.from_spheres(pos, 0.5 * diam, rho, velocity=_small_speeds(case, rng, diam.size), tag=species)
 
 
 def _settle_pour(eng: Engine, case, s: DemSettings, setup: Setup, log) -> tuple[bool, float, float]:
@@ -161,10 +188,14 @@ def poured_engine(case, s: DemSettings, setup: Setup, rest: EngineConfig, log) -
     poured as a new gas into the room above the bed, until all of it is in (at most
     ``MAX_POURS`` pours). Returns the engine and the filling's figures."""
     rng = np.random.default_rng(s.random_seed)
-    diam = charge_diameters(case, s, rng)
-    rho = case.material.particle_density_kg_m3
-    pos, inside = _gas(case, s, diam, rng)
-    state = ParticleState.from_spheres(pos[inside], 0.5 * diam[inside], rho,
+    diam, species, rho = charge(case, s, rng)
+    mixture = getattr(case, "mixture", None)
+    # a layered mixture: the first species is poured (and settled) first, the second onto it
+    first = (species == 0) if mixture is not None and mixture.initial_state == "layered" else np.ones(diam.size, bool)
+    pos = np.zeros((diam.size, 3))
+    inside = np.zeros(diam.size, bool)
+    pos[first], inside[first] = _gas(case, s, diam[first], rng)
+    state = ParticleState.from_spheres(pos[inside], 0.5 * diam[inside], rho[inside],
                                        velocity=_small_speeds(case, rng, diam.size)[inside])
     state.ids = np.flatnonzero(inside).astype(np.int64)
     log.info(f"dem: {diam.size} particles, time step {setup.time_step_s:.3g} s = "
@@ -186,10 +217,11 @@ def poured_engine(case, s: DemSettings, setup: Setup, rest: EngineConfig, log) -
         added = missing[new_in]
         log.info(f"dem: filling: pour {pours} settled ({t_settle:.3g} s so far); pouring {added.size} more "
                  f"({missing.size - added.size} still to come)")
-        new = ParticleState.from_spheres(new_pos[new_in], 0.5 * diam[added], rho,
+        new = ParticleState.from_spheres(new_pos[new_in], 0.5 * diam[added], rho[added],
                                          velocity=_small_speeds(case, rng, added.size))
         state = ParticleState.from_spheres(np.vstack([st.position, new.position]),
-                                           np.concatenate([st.radius, new.radius]), rho,
+                                           np.concatenate([st.radius, new.radius]),
+                                           np.concatenate([rho[st.ids], rho[added]]),
                                            velocity=np.vstack([st.velocity, new.velocity]),
                                            angular_velocity=np.vstack([st.angular_velocity, new.angular_velocity]))
         state.ids = np.concatenate([st.ids, added]).astype(np.int64)
@@ -198,6 +230,7 @@ def poured_engine(case, s: DemSettings, setup: Setup, rest: EngineConfig, log) -
         ok, t_pour, fast_pour = _settle_pour(eng, case, s, setup, log)
         settled, t_settle, fastest = ok, t_settle + t_pour, max(fastest, fast_pour)
         pours += 1
+    eng.state.tag[:] = species[eng.state.ids]
     return eng, {"settled": settled, "settle_time_s": t_settle, "fill_largest_impact_speed_m_s": fastest,
                  "fill_pours": pours}
 
@@ -218,7 +251,11 @@ def filled_engine(case, s: DemSettings, log) -> tuple[Engine, Setup, dict]:
     fall = math.sqrt(2.0 * case.operation.gravity_m_s2 * 3.0 * case.material.particle_diameter_m)
     log.info(f"dem: filling: largest impact speed {fastest:.3g} m/s (a fall through three diameters: {fall:.3g} m/s)")
     st = eng.state
-    st.tag[:] = tag_particles(st.position, 2 * st.radius, s.tagging, case.drum.length_m)
+    if getattr(case, "mixture", None) is None:
+        st.tag[:] = tag_particles(st.position, 2 * st.radius, s.tagging, case.drum.length_m)
+    else:  # a mixture's particles are tagged by species (poured_engine): 0 the first of [mixture]
+        log.info(f"dem: mixture: {int(np.sum(st.tag == 0))} + {int(np.sum(st.tag == 1))} particles, tagged by species "
+                 f"({case.mixture.initial_state}; model.dem.tagging is not used)")
     st.velocity[:] = 0.0
     st.angular_velocity[:] = 0.0
     # the drum starts turning at t = 0: a new engine, same particles and contact lists
