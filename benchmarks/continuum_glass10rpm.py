@@ -133,7 +133,9 @@ def bench_closure(closures: str, lr: float, args) -> dict | None:
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--steps", type=int, default=200, help="timed steps per thread count (default 200)")
-    p.add_argument("--warmup", type=int, default=20, help="untimed steps first (default 20)")
+    p.add_argument("--warmup", type=int, default=200,
+                   help="untimed steps first (default 200: the first hundred-odd steps after JIT compilation run "
+                        "about 40 %% slower than later ones)")
     p.add_argument("--quick", action="store_true", help="l/R = 1/10, 20 steps, 5 warm-up steps (a smoke test)")
     p.add_argument("--closures", nargs="+", choices=("mu_i", "kinetic_theory", "mu_i_segregation"),
                    default=["mu_i", "kinetic_theory", "mu_i_segregation"])

@@ -110,6 +110,12 @@ class ContinuumNumerics(BaseModel):
         "k dphi), in units of the pressure of one cell of packed solids, (rho_s - rho_f) phi_max g h; 0.01 moves the "
         "default drum's angle by < 0.001 deg against one solve; docs/models/continuum.md",
     )
+    implicit_pressure_reject_residual: float = Field(
+        1.0, ge=0, le=1e6,
+        description="a step whose linearised solid pressure still errs by more than this after its solves (units of "
+        "implicit_pressure_tolerance's: 1 is the pressure of one cell of packed solids) is undone and redone as two "
+        "half steps, each checked, at most 6 halvings deep; counted as rejected_steps; 0 = never",
+    )
     stress_solve: Literal["segregated", "coupled"] = Field(
         "segregated",
         description="implicit solid stress: u and v on one SPD matrix (4/3 eta Laplacian) with the cross terms lagged "

@@ -192,6 +192,16 @@ def continuum_result(case, model, snapshots: tuple[np.ndarray, dict[str, np.ndar
         figures["speed"] = FigureRequest("continuum_field", dict(field=speed, label="solid speed |u_s| [m/s]",
                                                                  cmap="magma", **fig_args))
         figures["velocity_profile"] = FigureRequest("continuum_profile", dict(prof=prof, omega=omega, angle=ang))
+        if "solid_fraction_a_mean" in ds:  # a mixture: the first species' share of the solids (core and shell)
+            pa_m = ds["solid_fraction_a_mean"].values.astype(float)
+            with np.errstate(invalid="ignore", divide="ignore"):
+                share = np.where(np.nan_to_num(phi_m) >= threshold, pa_m / phi_m, np.nan)
+            figures["species_share"] = FigureRequest("continuum_field", dict(
+                field=share, label=f"share of {case.mixture.species[0].name} "
+                f"{1e3 * case.mixture.species[0].particle_diameter_m:.3g} mm in the solids [-]", cmap="coolwarm",
+                **fig_args))
+            captions["species_share"] = ("Time-mean share of the mixture's first species in the solids: a core "
+                                         "(share above the mean) and a shell.")
         captions["solid_fraction"] = (f"Time-mean solid fraction (t >= {avg_from:.3g} s) with the free surface "
                                       f"(phi = {threshold:.3g}, white) and the active/passive interface (zero velocity "
                                       "along the surface, red dashed).")

@@ -69,6 +69,7 @@ def solver_options(s: ContinuumSettings, case) -> SolverOptions:
         pressure_rate_relaxation_time=shear_pressure_relaxation_time(s, case),
         implicit_pressure_iterations=n.implicit_pressure_iterations,
         implicit_pressure_tolerance=n.implicit_pressure_tolerance,
+        implicit_pressure_reject_residual=n.implicit_pressure_reject_residual,
         dt_max=numerical_setting(s, "max_time_step_s"),
         shear_rate_cap_factor=n.shear_rate_cap_factor,
     )

@@ -116,6 +116,8 @@ class SolverOptions:
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
     pressure_rate_relaxation_time: float = 0.0  # [s] a rate-dependent p_s reads the shear rate relaxed over this (0: as is)
+    implicit_pressure_reject_residual: float = 1.0  # a step whose implicit p_s misses by more (units of the tolerance's) is redone at dt/2 (0: never)
+    step_retries: int = 6  # most halvings of a rejected step
 
 
 #: the guards that alter the state, counted per run (``take_guard_counts``): cell evaluations of the
@@ -125,9 +127,11 @@ class SolverOptions:
 #: (:meth:`ContinuumSolver._stop_solids_at_the_wall`), and cells holding solids below ``phi_res``
 #: whose velocity was set to the fluid's (phantoms, :func:`.projection.project`); and, not a guard
 #: but counted with them, steps whose implicit solid pressure missed its tolerance in the most
-#: solves allowed (:func:`.solid_pressure.implicit_pressure_correction`)
+#: solves allowed (:func:`.solid_pressure.implicit_pressure_correction`), and steps rejected and
+#: redone at half the step because that miss exceeded ``implicit_pressure_reject_residual``
+#: (:meth:`ContinuumSolver.step`)
 GUARDS = ("shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells",
-          "pressure_unconverged_steps")
+          "pressure_unconverged_steps", "rejected_steps")
 
 
 class ContinuumSolver:
@@ -551,18 +555,47 @@ class ContinuumSolver:
         return dt
 
     def step(self, dt: float | None = None, *, refreshed: bool = False) -> float:
-        """Advance one time step (adaptive unless ``dt`` is given); returns the step used.
+        """Advance by ``dt`` (adaptive unless given): one step, or, when the implicit solid
+        pressure of the step misses the closure's pressure by more than
+        ``implicit_pressure_reject_residual`` (the units of its tolerance: a pressure error of one
+        cell layer's weight at 1.0, where the linearisation no longer holds and the error grows
+        from step to step), the step is undone and ``dt`` covered by two steps of ``dt/2``, each
+        again checked, at most ``step_retries`` halvings deep (counted in
+        ``guard_counts["rejected_steps"]``). Returns ``dt``. No state outlives the step, so a
+        resumed run follows the uninterrupted one.
         ``refreshed=True``: the caller has just called :meth:`refresh` on this state (the runner,
-        which needs it for :meth:`time_step`), so the closures are not evaluated a second time.
-        The pieces: :func:`.momentum.face_forces` and :func:`.momentum.predictor` (steps 3-4),
-        :func:`.projection.project` (step 5), the solid fraction (step 6: :func:`.operators.advect`
-        and :meth:`_implicit_pressure_correction`), the granular temperature."""
-        s, g, o = self.state, self.grid, self.opt
-        act = g.active
+        which needs it for :meth:`time_step`), so the closures are not evaluated a second time."""
         if not refreshed:
             self.refresh()  # closures at the old state
         if dt is None:
             dt = self.time_step()
+        o = self.opt
+        if not (o.implicit_solid_pressure and o.implicit_pressure_reject_residual > 0):
+            self._single_step(dt)
+            return dt
+        self._checked_step(dt, o.step_retries)
+        self.last_dt = dt
+        return dt
+
+    def _checked_step(self, dt: float, retries: int) -> None:
+        """One step of ``dt``, or two checked halves of it when the step is rejected (:meth:`step`)."""
+        saved, counts = self.state.copy(), dict(self.guard_counts)
+        self._single_step(dt)
+        if retries <= 0 or self.last_pressure_residual <= self.opt.implicit_pressure_reject_residual:
+            return
+        self.state, self.guard_counts = saved, counts
+        self.guard_counts["rejected_steps"] += 1
+        for _ in range(2):
+            self.refresh()
+            self._checked_step(0.5 * dt, retries - 1)
+
+    def _single_step(self, dt: float) -> None:
+        """One time step of ``dt`` from the refreshed state. The pieces: :func:`.momentum.face_forces`
+        and :func:`.momentum.predictor` (steps 3-4), :func:`.projection.project` (step 5), the
+        solid fraction (step 6: :func:`.operators.advect` and :meth:`_implicit_pressure_correction`),
+        the granular temperature."""
+        s, g, o = self.state, self.grid, self.opt
+        act = g.active
         phi = s.phi
         k_res = self.rho_s * o.phi_res / o.tau_res
         K = np.where(act, self._drag_coefficient() + k_res, 0.0)
@@ -592,7 +625,6 @@ class ContinuumSolver:
         s.time += dt
         s.steps += 1
         self.last_dt = dt
-        return dt
 
     def _stop_solids_at_the_wall(self) -> None:
         """No penetration of the solids' cell velocity in the cut cells at the drum wall: the
