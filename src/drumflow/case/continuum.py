@@ -223,7 +223,7 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
     )
     segregation_density_coefficient: float = Field(
         calibrated("model.continuum.segregation_density_coefficient"), ge=0, le=10,
-        description="C_rho of the density-segregation length S_rho = C_rho d_bar ln(rho_h/rho_l) [-]; default: Xiao "
+        description="C_rho of the density-segregation length S_rho = C_rho d ln(rho_h/rho_l), d the mean diameter [-]; default: Xiao "
         "et al. 2016's fit (chosen); used with a [mixture]",
     )
     mixing_diffusion_coefficient: float = Field(

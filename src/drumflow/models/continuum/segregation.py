@@ -23,7 +23,8 @@ the form of Fan, Schlick, Umbanhowar, Ottino & Lueptow (2014, J. Fluid Mech. 741
   - size, Schlick, Fan, Isner, Umbanhowar, Ottino & Lueptow (2015, J. Fluid Mech. 765, 632):
     ``S_d = C_d d_s ln(d_l / d_s)``, positive when a is the smaller;
   - density, Xiao, Umbanhowar, Ottino & Lueptow (2016, J. Fluid Mech. 809, 248):
-    ``S_rho = C_rho d_bar ln(rho_h / rho_l)``, positive when a is the heavier;
+    ``S_rho = C_rho d ln(rho_h / rho_l)``, positive when a is the heavier, ``d`` the mean of the
+    two diameters (Xiao et al.'s species share one);
 
   the sum of the two is an interpretation (Duan et al. 2021 measure a concentration-dependent
   combination for mixtures differing in both);
@@ -38,8 +39,8 @@ DEM or experiment. Discretisation: the segregation and diffusion fluxes on faces
 that hold a bed (``phi > phi_cfl`` on both sides, cut cells of at least :data:`MIN_ALPHA`; cell
 by cell, as the implicit solid pressure, inside merged cut-cell groups too), the
 face fraction the smaller of the two cells', the segregation flux ``w_n phi c_donor (1 -
-c_receiver)`` (monotone for the flux ``c (1 - c)``), explicit in sub-steps that keep each cell's
-outflow below :data:`SUBSTEP_COURANT` of its content. The coefficients ``C_d``, ``C_rho``,
+c_receiver)`` (monotone for the flux ``c (1 - c)``), explicit in equal sub-steps, as many as keep
+each cell's outflow at the step's first rates below :data:`SUBSTEP_COURANT` of its content. The coefficients ``C_d``, ``C_rho``,
 ``C_D`` are the literature's fits, declared in :mod:`drumflow.case.calibration`.
 """
 
@@ -260,6 +261,8 @@ class SpeciesTransport:
         return np.where(act, self._segregate(solver, phi_a, dt), 0.0)
 
     def _segregate(self, solver, phi_a, dt) -> np.ndarray:
+        """``phi_a`` after the segregation and diffusion fluxes of ``dt`` on the solver's new state
+        (module docstring)."""
         s, g = solver.state, solver.grid
         phi = s.phi
         gamma = np.minimum(s.shear_rate, solver.shear_rate_cap)
@@ -276,18 +279,16 @@ class SpeciesTransport:
         diff = self.closure.diffusivity(gamma)
         live = g.active & (phi > solver.opt.phi_cfl) & (g.alpha >= MIN_ALPHA)
         V = np.where(g.active, g.volume, 1.0)
-        left, n = dt, 0
-        while left > 0.0:
-            conc = concentration(phi_a, phi)
-            rate, cap = _segregation_diffusion_rates(phi, conc, wx, wy, diff, g.ax, g.ay, g.h, live)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                per_content = np.where(live, cap / (V * np.maximum(phi, 1e-300)), 0.0)
-            fastest = float(per_content.max(initial=0.0))
-            sub = left if fastest <= 0.0 else min(left, SUBSTEP_COURANT / fastest)
-            phi_a = phi_a + sub * rate / V
-            left -= sub
-            n += 1
-            if n > 10_000:
-                raise RuntimeError("segregation sub-steps exceeded 10,000 in one step")
+        conc = concentration(phi_a, phi)
+        rate, cap = _segregation_diffusion_rates(phi, conc, wx, wy, diff, g.ax, g.ay, g.h, live)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            fastest = float(np.where(live, cap / (V * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
+        # equal sub-steps, as many as the step's first rates need
+        n = math.ceil(fastest * dt / SUBSTEP_COURANT) if math.isfinite(fastest) and fastest * dt > SUBSTEP_COURANT else 1
+        for k in range(n):
+            if k > 0:
+                conc = concentration(phi_a, phi)
+                rate, _ = _segregation_diffusion_rates(phi, conc, wx, wy, diff, g.ax, g.ay, g.h, live)
+            phi_a = phi_a + (dt / n) * rate / V
         self.last_substeps = n
         return phi_a
