@@ -17,7 +17,8 @@ Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``) 
     python validation/segregation/run_segregation.py run [--only ROW ...]
     python validation/segregation/run_segregation.py table     # results/segregation.csv, table.md, segregation.png
 
-From each run's ``metrics.json`` (the measurement layer's ``mixing``): the radial segregation index
+From ``drumflow measure`` of each run's folder (``out/<row>/measured/metrics.json``, the
+measurement layer's ``mixing``; the same call for both models): the radial segregation index
 ``I_r`` (the first species' excess in the core holding half the solids), its time series, the
 time to 90 % of its steady value (the time to a steady core), the steady index (mean and standard
 deviation over the last quarter of the run), and the first species' share along the centre
@@ -84,6 +85,19 @@ def run_row(row: str) -> Path:
     return folder
 
 
+def measured(row: str) -> dict:
+    """The metrics of ``drumflow measure`` on the row's result folder (``out/<row>/measured/``,
+    measured again when the run is newer): every output from the start, the same command for both
+    models."""
+    from drumflow.api import measure
+
+    folder = OUT / row
+    path = folder / "measured" / "metrics.json"
+    if not path.is_file() or path.stat().st_mtime < (folder / "metrics.json").stat().st_mtime:
+        measure(folder, out=folder / "measured", figures=False)
+    return json.loads(path.read_text(encoding="utf-8"))
+
+
 def summarise(row: str, metrics: dict) -> dict:
     """The row's figures from its metrics (module docstring)."""
     mix = metrics["mixing"]
@@ -103,8 +117,9 @@ def summarise(row: str, metrics: dict) -> dict:
         "share_a_surface": float(share[0]), "share_a_max": float(np.max(share)),
         "share_a_deepest": float(share[-1]),
         "angle_of_repose_max_local_deg": metrics.get("angle_of_repose_max_local_deg", math.nan),
+        "angle_of_repose_fit_deg": metrics.get("angle_of_repose_deg", math.nan),
         "flowing_depth_m": metrics.get("flowing_depth_m", math.nan),
-        "wall_time_s": metrics.get("wall_time_s", math.nan),
+        "regime": metrics.get("regime", ""),
     }
 
 
@@ -112,12 +127,12 @@ def table() -> None:
     """results/segregation.csv, table.md and segregation.png from the rows that have run."""
     rows, metrics = [], {}
     for row in ROWS:
-        path = OUT / row / "metrics.json"
-        if not path.is_file():
-            print(f"{row}: no run in {path.parent}")
+        if not (OUT / row / "metrics.json").is_file():
+            print(f"{row}: no run in {OUT / row}")
             continue
-        metrics[row] = json.loads(path.read_text(encoding="utf-8"))
-        rows.append(summarise(row, metrics[row]))
+        metrics[row] = measured(row)
+        run_metrics = json.loads((OUT / row / "metrics.json").read_text(encoding="utf-8"))
+        rows.append(dict(summarise(row, metrics[row]), wall_time_s=run_metrics.get("wall_time_s", math.nan)))
     if not rows:
         return
     RESULTS.mkdir(exist_ok=True)
@@ -126,12 +141,14 @@ def table() -> None:
         writer.writeheader()
         writer.writerows(rows)
     lines = ["| row | model | simulated [s] | steady I_r | time to 90 % [s] | share of a: surface / largest / deepest "
-             "| theta_m [deg] | wall time [s] |", "|---|---|---|---|---|---|---|---|"]
+             "| theta_m / fit [deg] | flowing depth [mm] | regime | wall time [s] |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(f"| {r['row']} | {r['model']} | {r['simulated_s']:.1f} | {r['steady_index']:.3f} +- "
                      f"{r['steady_index_std']:.3f} | {r['time_to_90pct_s']:.1f} | {r['share_a_surface']:.2f} / "
                      f"{r['share_a_max']:.2f} / {r['share_a_deepest']:.2f} | "
-                     f"{r['angle_of_repose_max_local_deg']:.2f} | {r['wall_time_s']:.0f} |")
+                     f"{r['angle_of_repose_max_local_deg']:.2f} / {r['angle_of_repose_fit_deg']:.2f} | "
+                     f"{1e3 * r['flowing_depth_m']:.1f} | {r['regime']} | {r['wall_time_s']:.0f} |")
     (HERE / "table.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     print("\n".join(lines))
     figure(metrics)
