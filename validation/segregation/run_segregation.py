@@ -64,8 +64,18 @@ def row_case(row: str):
 
 
 def _same_case(written: dict, wanted: dict) -> bool:
-    """The two resolved cases are the same run (the output section, which names the folder, aside)."""
-    return {k: v for k, v in written.items() if k != "output"} == {k: v for k, v in wanted.items() if k != "output"}
+    """The two resolved cases are the same run: equal but for the output section (which names the
+    folder) and the settings of the model that does not run (one case file holds both)."""
+    def run_part(case: dict) -> dict:
+        part = {k: v for k, v in case.items() if k != "output"}
+        model = dict(part.get("model", {}))
+        for other in ("continuum", "dem"):
+            if other != model.get("kind"):
+                model.pop(other, None)
+        part["model"] = model
+        return part
+
+    return run_part(written) == run_part(wanted)
 
 
 def run_row(row: str) -> Path:

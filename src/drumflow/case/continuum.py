@@ -111,10 +111,11 @@ class ContinuumNumerics(BaseModel):
         "default drum's angle by < 0.001 deg against one solve; docs/models/continuum.md",
     )
     implicit_pressure_reject_residual: float = Field(
-        1.0, ge=0, le=1e6,
+        0.0, ge=0, le=1e6,
         description="a step whose linearised solid pressure still errs by more than this after its solves (units of "
         "implicit_pressure_tolerance's: 1 is the pressure of one cell of packed solids) is undone and redone as two "
-        "half steps, each checked, at most 6 halvings deep; counted as rejected_steps; 0 = never",
+        "half steps, each checked, at most 6 halvings deep; counted as rejected_steps; 0 (default) = never; 1.0 "
+        "lets a short drum's stiff end-wall start run (docs/models/continuum.md)",
     )
     stress_solve: Literal["segregated", "coupled"] = Field(
         "segregated",

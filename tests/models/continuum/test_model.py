@@ -369,7 +369,7 @@ def test_the_guards_that_alter_the_state_are_counted(full_run, tmp_path):
     the flowing bed, more than ten times as many cells as the default cap (700 1/s)."""
     m = json.loads((full_run.directory / "metrics.json").read_text())
     names = {"shear_rate_capped_cells", "bounded_flux_steps", "wall_normal_removed_cells", "phantom_reset_cells",
-             "pressure_unconverged_steps"}
+             "pressure_unconverged_steps", "rejected_steps"}
     assert set(m["guard_counts"]) == names == set(m["guard_counts_averaged"])
     for name in names:
         assert 0 <= m["guard_counts_averaged"][name] <= m["guard_counts"][name]

@@ -98,3 +98,28 @@ def test_small_grains_gather_in_the_core_of_a_rolling_drum():
     _run(large_first, 3.0)
     assert _radial_index(small_first) > 0.03
     assert _radial_index(large_first) == pytest.approx(-_radial_index(small_first), abs=1e-6)
+
+
+def test_a_rejected_step_is_redone_as_half_steps_that_cover_it():
+    """With the rejection threshold below any residual every step is rejected down to the retry
+    limit: a step of dt advances the time by dt exactly in 2^6 sub-steps, counts 2^6 - 1 rejections,
+    and keeps each species' volume; with the rejection off (the default) no step is rejected."""
+    model = _mixture_model(initial_state="layered")
+    solver = model.solver
+    _run(model, 0.2)
+    a0, b0 = _species_volumes(model)
+    solver.opt.implicit_pressure_reject_residual = 1e-300
+    solver.take_guard_counts()
+    t0, steps0 = solver.state.time, solver.state.steps
+    solver.refresh()
+    dt = solver.time_step()
+    solver.step(dt, refreshed=True)
+    counts = solver.take_guard_counts()
+    assert solver.state.time == pytest.approx(t0 + dt, rel=1e-12)
+    assert solver.state.steps - steps0 == 2 ** solver.opt.step_retries
+    assert counts["rejected_steps"] == 2 ** solver.opt.step_retries - 1
+    a1, b1 = _species_volumes(model)
+    assert abs(a1 / a0 - 1.0) < 1e-12 and abs(b1 / b0 - 1.0) < 1e-12
+    solver.opt.implicit_pressure_reject_residual = 0.0
+    _run(model, 0.1)
+    assert solver.take_guard_counts()["rejected_steps"] == 0

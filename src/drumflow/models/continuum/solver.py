@@ -116,7 +116,7 @@ class SolverOptions:
     acoustic_alpha_min: float = 0.01  # cut cells below this volume fraction do not limit the acoustic step
     segregated_stress: bool = True  # u' and v' on one SPD matrix (4/3 eta Laplacian), the rest lagged (no-slip walls)
     pressure_rate_relaxation_time: float = 0.0  # [s] a rate-dependent p_s reads the shear rate relaxed over this (0: as is)
-    implicit_pressure_reject_residual: float = 1.0  # a step whose implicit p_s misses by more (units of the tolerance's) is redone at dt/2 (0: never)
+    implicit_pressure_reject_residual: float = 0.0  # a step whose implicit p_s misses by more (units of the tolerance's) is redone at dt/2 (0: never)
     step_retries: int = 6  # most halvings of a rejected step
 
 
