@@ -246,10 +246,10 @@ def radial_segregation_index(position: np.ndarray, share_a: np.ndarray, weight: 
     the core (e.g. small or dense grains), negative when A gathers at the periphery
     (-P/(min(1,2P)-P) at most when none of A is in the core).
 
-    One definition for every source: particles give ``share_a`` 1 or 0 (``is_a``) and no
-    ``weight`` (each counts once; the core is the half of them nearest the centroid); continuum
-    fields give each cell's share of A in its solids (``phi_a / phi``) and its solid volume as
-    ``weight`` (the core is the cells nearest the centroid that hold half the solids)."""
+    One definition for every source: particles give ``share_a`` 1 or 0 (``is_a``) and their
+    volumes as ``weight`` (:func:`analyse_mixing`; without a weight each counts once); continuum
+    fields give each cell's share of A in its solids (``phi_a / phi``) and its solid volume. The
+    core is the points nearest the centroid that hold half the weight."""
     share = np.asarray(share_a, dtype=float)
     w = np.ones(len(share)) if weight is None else np.asarray(weight, dtype=float)
     total = float(w.sum())
