@@ -185,10 +185,10 @@ def analyse_fields_measurement(ds, geometry: DrumGeometry, case=None,
         pb_t = _resample(ds["solid_fraction_b"], grid)
         m["mixing"] = {f"grid_{k}": v for k, v in grid_mixing_index(pa_t[-1], pb_t[-1]).items()}
         m["mixing"]["lacey_final"] = m["mixing"]["grid_lacey"]
-        times_a = ds["solid_fraction_a"][[d for d in ds["solid_fraction_a"].dims if d not in ("x", "y")][0]].values \
-            if ds["solid_fraction_a"].ndim == 3 else np.zeros(1)
-        m["mixing"].update(segregation_of_fields(pa_t, pb_t, grid, np.asarray(times_a, float),
-                                                 surf.chord if surf is not None else None))
+        # the species' own time axis ("time", or the run's "species_time"); one frame without one
+        time_dims = [d for d in ds["solid_fraction_a"].dims if d not in ("x", "y")]
+        times_a = np.asarray(ds[time_dims[0]].values, float) if time_dims else np.zeros(1)
+        m["mixing"].update(segregation_of_fields(pa_t, pb_t, grid, times_a, surf.chord if surf is not None else None))
     pore = _var(ds, "pore", required=False)
     if pore is not None and case is not None:
         p = _resample(pore, f.grid).mean(0)

@@ -229,6 +229,7 @@ class SpeciesTransport:
     def __init__(self, closure: SegregationClosure):
         self.closure = closure
         self.last_substeps = 0
+        self._cells = None
 
     def advance(self, solver, phi_old, phi_adv, stages, pressure_volumes, dt) -> np.ndarray:
         """``phi_a`` at the end of a step: carried through the advection's two stages ``stages =
@@ -253,11 +254,12 @@ class SpeciesTransport:
         phi_a = op.group_mean(0.5 * (s.phi_a + a2), g.volume, g.group)
         if pressure_volumes is not None:
             # the implicit pressure's fluxes act cell by cell (inside merged groups too), upwind
-            cells = np.where(act.ravel(), np.arange(act.size), -1)
+            if self._cells is None:  # every active cell its own group (fixed with the grid)
+                self._cells = np.where(act.ravel(), np.arange(act.size), -1)
             conc = concentration(phi_a, phi_adv)
             Px, Py = pressure_volumes
             cfx, cfy = _face_concentrations(conc, phi_adv > SOLID_PRESENT, Px, Py, g.ax, g.ay, False)
-            phi_a = _carry_species(phi_a * V, cfx, cfy, Px, Py, cells) * inv_v
+            phi_a = _carry_species(phi_a * V, cfx, cfy, Px, Py, self._cells) * inv_v
         return np.where(act, self._segregate(solver, phi_a, dt), 0.0)
 
     def _segregate(self, solver, phi_a, dt) -> np.ndarray:
