@@ -6,7 +6,8 @@ the model's default closures: mu(I) (001 eqs 11-14, eq 11 + shear-induced pressu
 end-wall friction, Gidaspow drag), then kinetic theory + Schaeffer friction, then mu(I) with a binary
 mixture on the segregation equation (``--closures``: ``mu_i_segregation``, glass beads of 1.5 and
 2.5 mm loaded mixed 50/50, whose mean material is the default's 2 mm glass: the same flow, plus
-the species transport).
+the species transport), then kinetic theory with the same mixture on the two-fluid model of 002
+eqs 21-28 (``kinetic_theory_two_fluid``).
 
 The bed starts at rest with the wall turning (``--start rest``), turning as a solid body
 (``--start rolling``), or at rest and run untimed for ``--settle`` simulated seconds (default 1.5 s)
@@ -59,17 +60,20 @@ def cpu_model() -> str:
 #: the benchmark's mixture: 50/50 glass of 1.5 and 2.5 mm, mean diameter the default's 2 mm
 MIXTURE = {"species": [{"name": "glass", "particle_diameter_m": 1.5e-3, "volume_fraction": 0.5},
                        {"name": "glass", "particle_diameter_m": 2.5e-3, "volume_fraction": 0.5}]}
+#: the closure sets that run :data:`MIXTURE`, and the solid stress of each
+MIXTURE_CLOSURES = {"mu_i_segregation": "mu_i", "kinetic_theory_two_fluid": "kinetic_theory"}
 
 
 def make_case(cell_size_over_radius: float, closures: str = "mu_i"):
     """The default drum on the continuum model with the default closures of ``closures``
-    (``mu_i_segregation``: mu(I) with :data:`MIXTURE`)."""
+    (``mu_i_segregation``: mu(I) with :data:`MIXTURE` on the segregation equation;
+    ``kinetic_theory_two_fluid``: kinetic theory with :data:`MIXTURE` on the two-fluid model)."""
     from drumflow.case import build_case
 
-    solid_stress = "mu_i" if closures == "mu_i_segregation" else closures
+    solid_stress = MIXTURE_CLOSURES.get(closures, closures)
     cont = {"cell_size_over_radius": cell_size_over_radius, "solid_stress": solid_stress, "progress": False}
     data = {"model": {"kind": "continuum", "continuum": cont}, "output": {"figures": False}}
-    if closures == "mu_i_segregation":
+    if closures in MIXTURE_CLOSURES:
         data["mixture"] = MIXTURE
     return build_case(data)
 
@@ -117,7 +121,7 @@ def bench_closure(closures: str, lr: float, args) -> dict | None:
         closure = f"kinetic_theory/{s.frictional}/theta={s.granular_temperature}/drag={s.drag}"
     closure += f"/stress_solve={s.numerics.stress_solve}/acoustic_courant={solver.opt.acoustic_courant_implicit:g}"
     if case.mixture is not None:
-        closure += "/mixture=glass_1.5+2.5mm_segregation"
+        closure += f"/mixture=glass_1.5+2.5mm_{s.mixture_model}"
     print(f"case: glass10rpm, closure {closure}, start {args.start}, mesh l/R = 1/{case.drum.radius_m / grid.h:.4g} "
           f"(h = {1e3 * grid.h:.3g} mm), {grid.nx} x {grid.ny} cells, {grid.n_active} active, fill {fill:.4f}")
     numba.set_num_threads(1)
@@ -288,8 +292,9 @@ def main(argv=None) -> int:
                    help="untimed steps first (default 200: the first hundred-odd steps after JIT compilation run "
                         "about 40 %% slower than later ones)")
     p.add_argument("--quick", action="store_true", help="l/R = 1/10, 20 steps, 5 warm-up steps (a smoke test)")
-    p.add_argument("--closures", nargs="+", choices=("mu_i", "kinetic_theory", "mu_i_segregation"),
-                   default=["mu_i", "kinetic_theory", "mu_i_segregation"])
+    p.add_argument("--closures", nargs="+",
+                   choices=("mu_i", "kinetic_theory", "mu_i_segregation", "kinetic_theory_two_fluid"),
+                   default=["mu_i", "kinetic_theory", "mu_i_segregation", "kinetic_theory_two_fluid"])
     p.add_argument("--start", choices=("rest", "rolling", "steady"), default="rest",
                    help="bed at rest with the wall turning, turning with the drum as a solid body, or at rest "
                         "and run --settle simulated seconds into its steady rolling first")

@@ -1,15 +1,16 @@
 """Validation of drumflow's binary-mixture models: radial segregation in rolling drums, on the
-continuum model's segregation equation and on the DEM, measured one way.
+continuum model's two forms (the segregation equation on mu(I), ``*_continuum``; the two-fluid
+kinetic theory of 002 eqs 21-28, ``*_two_fluid``) and on the DEM, measured one way.
 
 Rows (case files in this folder; each row runs one case file on one model):
 
-* ``size_001drum_continuum``: 50/50 glass of 1.5 and 3 mm in 001's 75 mm x 30 mm drum, 10 rpm,
-  fill 0.3, loaded mixed (``size_glass_1.5_3mm.toml``);
-* ``density_001drum_continuum``: 50/50 2 mm steel and glass in the same drum
+* ``size_001drum_*``: 50/50 glass of 1.5 and 3 mm in 001's 75 mm x 30 mm drum, 10 rpm, fill 0.3,
+  loaded mixed (``size_glass_1.5_3mm.toml``); ``size_001drum_two_fluid_shared_theta`` with one
+  granular temperature for both species;
+* ``density_001drum_*``: 50/50 2 mm steel and glass in the same drum
   (``density_steel_glass_2mm.toml``);
-* ``rong2020_continuum`` and ``rong2020_dem``: 50/50 glass of 1.5 and 3 mm (2600 kg/m3) in the
-  150 mm x 10 mm drum of 002's study [21], the same case file on both models
-  (``rong2020_drum_glass_1.5_3mm.toml``).
+* ``rong2020_*``: 50/50 glass of 1.5 and 3 mm (2600 kg/m3) in the 150 mm x 10 mm drum of 002's
+  study [21], the same case file on the three models (``rong2020_drum_glass_1.5_3mm.toml``).
 
 Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``) into
 ``out/<row>/``. A folder that holds a finished run of the same resolved case is read, not rerun.
@@ -42,25 +43,46 @@ HERE = Path(__file__).resolve().parent
 OUT = HERE / "out"
 RESULTS = HERE / "results"
 
-#: row -> (case file, model kind)
-ROWS: dict[str, tuple[str, str]] = {
-    "size_001drum_continuum": ("size_glass_1.5_3mm.toml", "continuum"),
-    "density_001drum_continuum": ("density_steel_glass_2mm.toml", "continuum"),
-    "rong2020_continuum": ("rong2020_drum_glass_1.5_3mm.toml", "continuum"),
-    "rong2020_dem": ("rong2020_drum_glass_1.5_3mm.toml", "dem"),
+#: the continuum model's two-fluid kinetic theory of the mixture (002 eqs 21-28) in place of the
+#: segregation equation: kinetic theory + Schaeffer friction for the mixture's flow
+TWO_FLUID = {"solid_stress": "kinetic_theory", "mixture_model": "two_fluid"}
+
+#: row -> (case file, model kind, settings of [model.continuum] over the case file's)
+ROWS: dict[str, tuple[str, str, dict]] = {
+    "size_001drum_continuum": ("size_glass_1.5_3mm.toml", "continuum", {}),
+    "size_001drum_two_fluid": ("size_glass_1.5_3mm.toml", "continuum", TWO_FLUID),
+    "size_001drum_two_fluid_shared_theta": ("size_glass_1.5_3mm.toml", "continuum",
+                                            dict(TWO_FLUID, mixture_granular_temperature="shared")),
+    "density_001drum_continuum": ("density_steel_glass_2mm.toml", "continuum", {}),
+    "density_001drum_two_fluid": ("density_steel_glass_2mm.toml", "continuum", TWO_FLUID),
+    "rong2020_continuum": ("rong2020_drum_glass_1.5_3mm.toml", "continuum", {}),
+    "rong2020_two_fluid": ("rong2020_drum_glass_1.5_3mm.toml", "continuum", TWO_FLUID),
+    "rong2020_dem": ("rong2020_drum_glass_1.5_3mm.toml", "dem", {}),
 }
 
 
 def row_case(row: str):
-    """The resolved case of a row: its case file with ``[model] kind`` set to the row's model."""
+    """The resolved case of a row: its case file with ``[model] kind`` set to the row's model and
+    the row's continuum settings over the file's."""
     from drumflow.case import build_case
 
-    name, kind = ROWS[row]
+    name, kind, continuum = ROWS[row]
     data = tomllib.loads((HERE / name).read_text(encoding="utf-8"))
     data = copy.deepcopy(data)
     data["model"]["kind"] = kind
+    data["model"].setdefault("continuum", {}).update(continuum)
     data.setdefault("output", {})["figures"] = True
     return build_case(data)
+
+
+def model_label(row: str) -> str:
+    """``dem``, ``continuum (segregation eq.)`` or ``continuum (two-fluid)``."""
+    kind, continuum = ROWS[row][1], ROWS[row][2]
+    if kind != "continuum":
+        return kind
+    if continuum.get("mixture_model") != "two_fluid":
+        return "continuum (segregation eq.)"
+    return f"continuum (two-fluid, {continuum.get('mixture_granular_temperature', 'per_species')} Theta)"
 
 
 def _same_case(written: dict, wanted: dict) -> bool:
@@ -90,7 +112,7 @@ def run_row(row: str) -> Path:
         return folder
     if folder.exists():
         shutil.rmtree(folder)
-    print(f"{row}: running {ROWS[row][0]} on the {ROWS[row][1]} model")
+    print(f"{row}: running {ROWS[row][0]} on the {model_label(row)} model")
     run(case, out=folder)
     return folder
 
@@ -120,7 +142,7 @@ def summarise(row: str, metrics: dict) -> dict:
     along = mix.get("share_a_along_centre_normal", {})
     share = np.asarray(along.get("share_a", [math.nan]), float)
     return {
-        "row": row, "case": ROWS[row][0], "model": ROWS[row][1],
+        "row": row, "case": ROWS[row][0], "model": model_label(row),
         "simulated_s": float(t[-1]),
         "steady_index": steady, "steady_index_std": float(np.std(index[last])),
         "time_to_90pct_s": float(t[reach[0]] - t[0]) if reach.size else math.nan,
@@ -135,10 +157,19 @@ def summarise(row: str, metrics: dict) -> dict:
 
 def table() -> None:
     """results/segregation.csv, table.md and segregation.png from the rows that have run."""
+    kept = {}
+    if (RESULTS / "segregation.csv").is_file():
+        with open(RESULTS / "segregation.csv", newline="", encoding="utf-8") as fh:
+            kept = {r["row"]: r for r in csv.DictReader(fh)}
     rows, metrics = [], {}
     for row in ROWS:
         if not (OUT / row / "metrics.json").is_file():
-            print(f"{row}: no run in {OUT / row}")
+            if row in kept:  # a row run before, whose result folder is gone: its line is kept
+                print(f"{row}: no run in {OUT / row}; its line of results/segregation.csv is kept")
+                line = {k: (v if k in ("row", "case", "model", "regime") else float(v)) for k, v in kept[row].items()}
+                rows.append(dict(line, model=model_label(row)))
+            else:
+                print(f"{row}: no run in {OUT / row}")
             continue
         metrics[row] = measured(row)
         run_metrics = json.loads((OUT / row / "metrics.json").read_text(encoding="utf-8"))
@@ -161,18 +192,19 @@ def table() -> None:
                      f"{1e3 * r['flowing_depth_m']:.1f} | {r['regime']} | {r['wall_time_s']:.0f} |")
     (HERE / "table.md").write_text("\n".join(lines) + "\n", encoding="utf-8")
     print("\n".join(lines))
-    figure(metrics)
+    # the figure shows the rows run in out/: all of them in segregation.png, else segregation_partial.png
+    figure(metrics, HERE / ("segregation.png" if len(metrics) == len(ROWS) else "segregation_partial.png"))
 
 
-def figure(metrics: dict) -> None:
-    """segregation.png: the radial index against time, the share of a along the centre normal,
-    and the core-shell maps of the two rong2020 rows."""
+def figure(metrics: dict, path: Path) -> None:
+    """The radial index against time, the share of a along the centre normal, and the core-shell
+    maps of the rong2020 rows, into ``path``."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    maps = [row for row in ("rong2020_continuum", "rong2020_dem") if row in metrics]
+    maps = [row for row in ("rong2020_continuum", "rong2020_two_fluid", "rong2020_dem") if row in metrics]
     fig, axes = plt.subplots(1, 2 + len(maps), figsize=(4.2 * (2 + len(maps)), 3.8))
     for row, m in metrics.items():
         s = m["mixing"]["radial_segregation_series"]
@@ -191,7 +223,7 @@ def figure(metrics: dict) -> None:
         ax.set(title=f"{row}: share of the 1.5 mm beads", xlabel="x [mm]", ylabel="y [mm]")
         fig.colorbar(im, ax=ax, shrink=0.8)
     fig.tight_layout()
-    fig.savefig(HERE / "segregation.png", dpi=130)
+    fig.savefig(path, dpi=130)
     plt.close(fig)
 
 

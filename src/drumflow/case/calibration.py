@@ -92,6 +92,11 @@ CALIBRATIONS: tuple[Calibration, ...] = (
         "809, 248), fitted there on DEM of density-bidisperse heap flows; not fitted to a drum",
     ),
     Calibration(
+        "model.continuum.solid_solid_friction_coefficient", 0.0, "-", "chosen",
+        "C_fr of the solid-solid momentum exchange of 002 eq 28 (Syamlal's friction between the two species' "
+        "grains): 0 keeps the collisional exchange alone, the lower bound; 002 gives no value; not fitted",
+    ),
+    Calibration(
         "model.continuum.mixing_diffusion_coefficient", 0.042, "-", "chosen",
         "C_D of the shear-induced diffusivity D = C_D gamma_dot d_bar^2: Utter & Behringer 2004 (Phys. Rev. E 69, "
         "031308), measured in a sheared Couette cell; the closure of Schlick et al. 2015",

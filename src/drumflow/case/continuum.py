@@ -216,7 +216,22 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
         "drumflow.case.calibration)"
     )
 
-    # --- binary mixtures: the segregation equation (docs/models/continuum-segregation.md) --------
+    # --- binary mixtures (docs/models/continuum-segregation.md, continuum-two-fluid-mixture.md) --
+    mixture_model: Literal["segregation_equation", "two_fluid"] | None = Field(
+        None, description="how a [mixture]'s species move apart: the segregation equation (Gray & Thornton / Fan et "
+        "al.) or the two-fluid kinetic theory of 002 eqs 21-28 (needs solid_stress = 'kinetic_theory'); default: "
+        "two_fluid with kinetic_theory, segregation_equation with mu_i",
+    )
+    mixture_granular_temperature: Literal["per_species", "shared"] = Field(
+        "per_species", description="two_fluid: each species' granular temperature (002 eq 21's Theta_si): "
+        "per_species, the local balance of its own grains in the mixture's shear, Theta (d_i/d_mean)^2; or shared, "
+        "the mixture's Theta for both",
+    )
+    solid_solid_friction_coefficient: float = Field(
+        calibrated("model.continuum.solid_solid_friction_coefficient"), ge=0, le=10,
+        description="C_fr of the solid-solid exchange of 002 eq 28 [-]; default 0 (chosen: collisions alone, "
+        "drumflow.case.calibration); used with mixture_model = 'two_fluid'",
+    )
     segregation_size_coefficient: float = Field(
         calibrated("model.continuum.segregation_size_coefficient"), ge=0, le=10,
         description="C_d of the size-segregation length S_d = C_d d_s ln(d_l/d_s) [-]; default: Schlick et al. "
@@ -348,6 +363,11 @@ class ContinuumSettings(steady_state_settings(window_s=1.0, angle_tol_deg=0.5, k
     def _check(self) -> "ContinuumSettings":
         if self.frictional is None:
             self.frictional = "schaeffer" if self.solid_stress == "kinetic_theory" else "none"
+        if self.mixture_model is None:
+            self.mixture_model = "two_fluid" if self.solid_stress == "kinetic_theory" else "segregation_equation"
+        if self.mixture_model == "two_fluid" and self.solid_stress != "kinetic_theory":
+            raise ValueError(f"mixture_model = 'two_fluid' needs solid_stress = 'kinetic_theory' (its partial pressures, "
+                             f"002 eq 21, take the granular temperature), got {self.solid_stress!r}")
         if self.frictional == "linear" and self.linear_epsilon_s is None:
             raise ValueError("frictional = 'linear' needs linear_epsilon_s [s] (002 eq 32 gives no value)")
         if not self.phi_min_eq11 < self.phi_max_eq11:

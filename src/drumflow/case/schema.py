@@ -204,7 +204,7 @@ class MixtureSection(_Section):
     no ``[material]``: the models that see one material (the analytic model, the continuum
     model's mixture momentum) take the mixture's mean material, every property the volume-weighted
     mean of the species'; the continuum model transports the first species' share of the solids (the
-    segregation equation, docs/models/continuum-segregation.md); the DEM gives each particle its
+    segregation equation or the two-fluid kinetic theory, ``model.continuum.mixture_model``); the DEM gives each particle its
     species' diameter and density and tags it by species (0 the first)."""
 
     species: list[SpeciesSection] = Field(description="the two species [[mixture.species]]")
@@ -401,8 +401,8 @@ class Case(_Section):
     def _material_of_the_mixture(self) -> None:
         """With ``[mixture]``, ``material`` is the mixture's mean material (:meth:`MixtureSection.
         mean_material`); a case may not give both. Every model takes a mixture: the analytic model
-        on the mean material (it says so in its result), the continuum model with mu(I) and the
-        segregation equation (the two-fluid kinetic theory of 002 eqs 21-28 is not built), the DEM
+        on the mean material (it says so in its result), the continuum model with the segregation
+        equation or the two-fluid kinetic theory of 002 eqs 21-28 (``model.continuum.mixture_model``), the DEM
         with each particle its species' size and density (contact properties the mean material's),
         poured mixed or layered."""
         if self.mixture is None:
@@ -410,11 +410,6 @@ class Case(_Section):
         if "material" in self.model_fields_set:
             raise ValueError("material: given beside [mixture]; a mixture's material is its two species "
                              "(mixture.species), give one of the two")
-        continuum = self.model.continuum
-        if self.model.kind == "continuum" and continuum.solid_stress != "mu_i":
-            raise ValueError(f"model.continuum.solid_stress = {continuum.solid_stress!r}: a [mixture] runs with 'mu_i' "
-                             "and the segregation equation (the two-fluid kinetic theory of binary mixtures, "
-                             "002 eqs 21-28, is not built)")
         dem = self.model.dem
         if self.model.kind == "dem":
             if dem.size_distribution.kind != "monodisperse":

@@ -9,7 +9,8 @@ rate a rate-dependent solid pressure reads (``shear_rate`` relaxed over a short 
 the first step), ``phi_a`` the solid fraction of a mixture's first species (zeros without
 a mixture; :mod:`.segregation`). Face fields (layout of
 :mod:`.operators`): ``usx, usy`` solid and ``ufx, ufy`` fluid normal velocities, which carry the
-fluxes. ``phi_f = 1 - phi`` is never stored.
+fluxes; ``w_ax, w_ay`` the two-fluid mixture's relative velocity of its species, ``u_a - u_b``
+(zeros otherwise; :mod:`.two_fluid_mixture`). ``phi_f = 1 - phi`` is never stored.
 """
 
 from __future__ import annotations
@@ -37,6 +38,9 @@ class Fields:
     theta: np.ndarray = None  # granular temperature [m^2/s^2]; None -> zeros of phi's shape
     shear_rate_pressure: np.ndarray = None  # [1/s]; None -> zeros of phi's shape
     phi_a: np.ndarray = None  # solid fraction of a mixture's first species; None -> zeros
+    # two-fluid mixture: relative velocity u_a - u_b [m/s] on the -x and -y face of each cell; None -> zeros
+    w_ax: np.ndarray = None
+    w_ay: np.ndarray = None
     time: float = 0.0
     steps: int = 0
 
@@ -45,8 +49,9 @@ class Fields:
             self.theta = np.zeros(np.shape(self.phi))
         if self.shear_rate_pressure is None:
             self.shear_rate_pressure = np.zeros(np.shape(self.phi))
-        if self.phi_a is None:
-            self.phi_a = np.zeros(np.shape(self.phi))
+        for name in ("phi_a", "w_ax", "w_ay"):
+            if getattr(self, name) is None:
+                setattr(self, name, np.zeros(np.shape(self.phi)))
 
     @classmethod
     def zeros(cls, shape) -> "Fields":

@@ -225,9 +225,9 @@ def restore_state(solver, arrays: dict[str, np.ndarray], source: str) -> None:
             # a checkpoint written before the granular temperature was a field: Theta = 0
             st.theta = np.zeros(st.phi.shape)
             continue
-        if f.name == "phi_a" and f.name not in arrays:
-            # written before mixtures: no species
-            st.phi_a = np.zeros(st.phi.shape)
+        if f.name in ("phi_a", "w_ax", "w_ay") and f.name not in arrays:
+            # written before mixtures (or before the two-fluid mixture): no species, no relative velocity
+            setattr(st, f.name, np.zeros(st.phi.shape))
             continue
         if f.name == "shear_rate_pressure" and f.name not in arrays:
             # written before the relaxed shear rate: the pressure's shear rate is the shear rate
@@ -285,8 +285,7 @@ class ContinuumModel:
                                                           case.mixture.initial_state)
             log.info(f"continuum: mixture {first.name} {1e3 * first.particle_diameter_m:.3g} mm / "
                      f"{case.mixture.species[1].name} {1e3 * case.mixture.species[1].particle_diameter_m:.3g} mm, "
-                     f"{case.mixture.initial_state}; segregation length S = "
-                     f"{1e3 * solver.species.closure.segregation_length_m:.4g} mm (positive: the first species sinks)")
+                     f"{case.mixture.initial_state}; {solver.species.closure.describe()}")
         filled = grid.active & (solver.state.phi > 0)
         phi_bulk = float(np.sum(solver.state.phi[filled] * grid.volume[filled]) / np.sum(grid.volume[filled]))
         log.info(f"continuum: bed at rest ({s.initial_motion}), surface at y = {1e3 * y_s:.3g} mm (exact segment "

@@ -72,6 +72,10 @@ class SegregationClosure:
     diffusion_coefficient: float
     mean_diameter_m: float
 
+    def describe(self) -> str:
+        return (f"segregation equation: S = {1e3 * self.segregation_length_m:.4g} mm (positive: the first species "
+                f"sinks), C_D = {self.diffusion_coefficient:g}")
+
     def diffusivity(self, shear_rate: np.ndarray) -> np.ndarray:
         """``D = C_D gamma_dot d_bar^2`` [m^2/s]."""
         return self.diffusion_coefficient * shear_rate * self.mean_diameter_m**2

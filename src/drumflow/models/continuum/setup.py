@@ -14,6 +14,7 @@ from drumflow.core.result import RunStopped
 from drumflow.models.continuum.closures.registry import build_closures
 from drumflow.models.continuum.grid import drum_grid
 from drumflow.models.continuum.segregation import SpeciesTransport, closure_of
+from drumflow.models.continuum.two_fluid_mixture import TwoFluidTransport, mixture_of
 from drumflow.models.continuum.solver import ContinuumSolver, SolverOptions
 from drumflow.models.continuum.walls import WallMotion
 
@@ -75,6 +76,17 @@ def solver_options(s: ContinuumSettings, case) -> SolverOptions:
     )
 
 
+def species_transport(case, s: ContinuumSettings, solver: ContinuumSolver):
+    """How a case's ``[mixture]`` moves apart: the segregation equation or the two-fluid relative
+    momentum (``model.continuum.mixture_model``)."""
+    if s.mixture_model == "two_fluid":
+        kt = solver.kinetic_theory
+        return TwoFluidTransport(mixture_of(case.mixture, kt.restitution, s.solid_solid_friction_coefficient,
+                                            kt.phi_max, kt.gap_min, kt.d, s.mixture_granular_temperature))
+    return SpeciesTransport(closure_of(case.mixture, s.segregation_size_coefficient,
+                                       s.segregation_density_coefficient, s.mixing_diffusion_coefficient))
+
+
 def build_solver(case, s: ContinuumSettings) -> Setup:
     """Grid, closures and the solver of a case (state all zero). The settings were validated with
     the case (a mesh too coarse to hold a flowing layer is refused there, before any work)."""
@@ -92,7 +104,6 @@ def build_solver(case, s: ContinuumSettings) -> Setup:
     except ValueError as exc:  # closures the solver core does not support yet
         raise ContinuumRunError(f"model.continuum: {exc}") from None
     if getattr(case, "mixture", None) is not None:
-        solver.species = SpeciesTransport(closure_of(case.mixture, s.segregation_size_coefficient,
-                                                     s.segregation_density_coefficient, s.mixing_diffusion_coefficient))
+        solver.species = species_transport(case, s, solver)
     limit = s.guard_speed_factor * (omega * R + math.sqrt(4.0 * g * R))
     return Setup(solver, grid, closures, s, omega, g, limit)

@@ -248,6 +248,11 @@ class ContinuumSolver:
     # ------------------------------------------------------------------------------------------
     # set-up helpers
     # ------------------------------------------------------------------------------------------
+    @property
+    def kinetic_theory(self):
+        """The kinetic-theory term of the solid stress (it carries Theta); None without one."""
+        return self._kt
+
     def set_hydrostatic_fluid_pressure(self) -> None:
         """``p = rho_f g . x`` at the nominal cell centres (zero at the origin): the face gradients
         use the nominal spacing ``h``, so this is the discrete hydrostatic fluid pressure."""
