@@ -108,31 +108,42 @@ class TwoFluidMixture:
                 f"rho {self.rho_a:.5g} / {self.rho_b:.5g} kg/m3, e {self.restitution:g}, C_fr {self.friction:g}, "
                 f"Theta_i / Theta {self.temperature_ratio_a:.4g} / {self.temperature_ratio_b:.4g}")
 
-    def packing_limit(self, phi_a, phi_b):
-        """Eqs 24-27 at each cell's composition [-]."""
-        phi = np.maximum(phi_a, 0.0) + np.maximum(phi_b, 0.0)
-        a_large = self.d_a >= self.d_b
-        phi_l = phi_a if a_large else phi_b
-        share = np.where(phi > 0.0, np.maximum(phi_l, 0.0) / np.where(phi > 0.0, phi, 1.0), 0.5)
-        ratio = min(self.d_a, self.d_b) / max(self.d_a, self.d_b)
-        pl, ps = (self.phi_max_a, self.phi_max_b) if a_large else (self.phi_max_b, self.phi_max_a)
-        return bkt.binary_packing_limit(share, pl, ps, ratio)
-
     def cell_terms(self, phi_a, phi_b, theta):
-        """Each cell's partial pressures ``p_a``, ``p_b`` [Pa] (eq 21) and the relative drag
-        coefficient ``M`` [1/m] (eq 28)."""
-        phi_max = self.packing_limit(phi_a, phi_b)
-        g_aa = bkt.binary_self_distribution(phi_a, phi_b, self.d_a, self.d_b, phi_max, self.gap_min)
-        g_bb = bkt.binary_self_distribution(phi_b, phi_a, self.d_b, self.d_a, phi_max, self.gap_min)
-        g_ab = bkt.binary_cross_distribution(g_aa, g_bb, self.d_a, self.d_b)
-        e = self.restitution
-        p_a = bkt.partial_pressure(phi_a, phi_b, self.temperature_ratio_a * theta, self.rho_a, self.d_a, self.d_b, e,
-                                   g_aa, g_ab)
-        p_b = bkt.partial_pressure(phi_b, phi_a, self.temperature_ratio_b * theta, self.rho_b, self.d_b, self.d_a, e,
-                                   g_bb, g_ab)
-        M = bkt.relative_drag_coefficient(phi_a, phi_b, self.rho_a, self.rho_b, self.d_a, self.d_b, e,
-                                          self.friction, g_ab)
-        return p_a, p_b, M
+        """Each cell's partial pressures ``p_a``, ``p_b`` [Pa] (eq 21, at the packing limit of
+        eqs 24-27 of the cell's composition) and the relative drag coefficient ``M`` [1/m] (eq 28)."""
+        phi_a, phi_b = np.asarray(phi_a, dtype=float), np.asarray(phi_b, dtype=float)
+        theta = np.broadcast_to(np.asarray(theta, dtype=float), phi_a.shape)
+        out = _cell_terms(phi_a.ravel(), phi_b.ravel(), np.ascontiguousarray(theta).ravel(), self.d_a, self.d_b,
+                          self.rho_a, self.rho_b, self.restitution, self.friction, self.phi_max_a, self.phi_max_b,
+                          self.gap_min, self.temperature_ratio_a, self.temperature_ratio_b)
+        return tuple(x.reshape(phi_a.shape) for x in out)
+
+
+@njit(cache=True)
+def _cell_terms(phi_a, phi_b, theta, d_a, d_b, rho_a, rho_b, e, friction, phi_max_a, phi_max_b, gap_min, ratio_a,
+                ratio_b):
+    """:meth:`TwoFluidMixture.cell_terms` over flat arrays, one loop (the closures' scalar forms)."""
+    n = phi_a.size
+    p_a = np.empty(n)
+    p_b = np.empty(n)
+    M = np.empty(n)
+    a_large = d_a >= d_b
+    if a_large:
+        pl, ps, ratio = phi_max_a, phi_max_b, d_b / d_a
+    else:
+        pl, ps, ratio = phi_max_b, phi_max_a, d_a / d_b
+    for k in range(n):
+        fa, fb = phi_a[k], phi_b[k]
+        phi = max(fa, 0.0) + max(fb, 0.0)
+        share = (max(fa, 0.0) if a_large else max(fb, 0.0)) / phi if phi > 0.0 else 0.5
+        phi_max = bkt.binary_packing_limit(share, pl, ps, ratio)
+        g_aa = bkt.binary_self_distribution(fa, fb, d_a, d_b, phi_max, gap_min)
+        g_bb = bkt.binary_self_distribution(fb, fa, d_b, d_a, phi_max, gap_min)
+        g_ab = bkt.binary_cross_distribution(g_aa, g_bb, d_a, d_b)
+        p_a[k] = bkt.partial_pressure(fa, fb, ratio_a * theta[k], rho_a, d_a, d_b, e, g_aa, g_ab)
+        p_b[k] = bkt.partial_pressure(fb, fa, ratio_b * theta[k], rho_b, d_b, d_a, e, g_bb, g_ab)
+        M[k] = bkt.relative_drag_coefficient(fa, fb, rho_a, rho_b, d_a, d_b, e, friction, g_ab)
+    return p_a, p_b, M
 
 
 def mixture_of(mixture, restitution: float, friction: float, packing_limit: float, gap_min: float,
@@ -238,14 +249,18 @@ class TwoFluidTransport(SpeciesTransport):
         phi = s.phi
         live = g.active & (phi > solver.opt.phi_cfl) & (g.alpha >= MIN_ALPHA)
         V = np.where(g.active, g.volume, 1.0)
-        _, _, _, cap = self._rates(solver, phi_a, live, s.w_ax, s.w_ay, dt)
+        trial = self._rates(solver, phi_a, live, s.w_ax, s.w_ay, dt)
         with np.errstate(divide="ignore", invalid="ignore"):
-            fastest = float(np.where(live, cap / (V * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
+            fastest = float(np.where(live, trial[3] / (V * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
         n = math.ceil(fastest * dt / SUBSTEP_COURANT) if math.isfinite(fastest) and fastest * dt > SUBSTEP_COURANT else 1
-        w_x, w_y = s.w_ax, s.w_ay
-        for _ in range(n):
-            w_x, w_y, rate, _ = self._rates(solver, phi_a, live, w_x, w_y, dt / n)
-            phi_a = phi_a + (dt / n) * rate / V
+        if n == 1:  # the trial over dt is the step
+            w_x, w_y, rate, _ = trial
+            phi_a = phi_a + dt * rate / V
+        else:
+            w_x, w_y = s.w_ax, s.w_ay
+            for _ in range(n):
+                w_x, w_y, rate, _ = self._rates(solver, phi_a, live, w_x, w_y, dt / n)
+                phi_a = phi_a + (dt / n) * rate / V
         s.w_ax, s.w_ay = w_x, w_y
         self.last_substeps = n
         return phi_a
