@@ -55,6 +55,19 @@ def test_identical_species_partial_pressures_add_up_to_lun_pressure_split_by_fra
     assert float(M[0]) == pytest.approx(expected_m, rel=1e-12)
 
 
+def test_relative_drag_coefficient_is_eq_28_per_unit_slip_on_the_relative_acceleration():
+    """M |w| = K_ab (1/(phi_a rho_a) + 1/(phi_b rho_b)) with K_ab of eq 28 at the slip |w|
+    (1.5 / 3 mm, 2500 / 7800 kg/m3, C_fr = 0.1, g0_ab = 12, |w| = 2 mm/s); K_ab is symmetric."""
+    args = (0.2, 0.35, 2500.0, 7800.0, 1.5e-3, 3e-3, E, 0.1, 12.0)
+    K = bkt.exchange_coefficient(*args, 2e-3)
+    assert bkt.exchange_coefficient(0.35, 0.2, 7800.0, 2500.0, 3e-3, 1.5e-3, E, 0.1, 12.0, 2e-3) == pytest.approx(K, rel=1e-14)
+    expected = 3 * (1 + E) * (math.pi / 2 + 0.1 * math.pi ** 2 / 8) * 0.2 * 2500.0 * 0.35 * 7800.0 * (4.5e-3) ** 2 * 12.0 \
+        / (2 * math.pi * (2500.0 * 1.5e-3 ** 3 + 7800.0 * 3e-3 ** 3)) * 2e-3
+    assert K == pytest.approx(expected, rel=1e-13)
+    M = bkt.relative_drag_coefficient(*args)
+    assert M * 2e-3 == pytest.approx(K * (1.0 / (0.2 * 2500.0) + 1.0 / (0.35 * 7800.0)), rel=1e-13)
+
+
 def _vertical_face(mix, phi_a, phi_b, theta, g=-9.81, h=2e-3):
     """The equilibrium w_n [m/s] on the face from a lower cell (index 0) to an upper cell (index 1)."""
     p_a, p_b, M = mix.cell_terms(np.asarray(phi_a, float), np.asarray(phi_b, float), np.asarray(theta, float))

@@ -230,9 +230,6 @@ class TwoFluidTransport(SpeciesTransport):
     against the second by the two-fluid relative velocity (module docstring), which the state
     keeps on the faces (``Fields.w_ax``, ``w_ay``)."""
 
-    def __init__(self, mixture: TwoFluidMixture):
-        super().__init__(mixture)
-
     def _rates(self, solver, phi_a, live, w_x, w_y, dt):
         s, g = solver.state, solver.grid
         phi = s.phi
