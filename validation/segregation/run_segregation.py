@@ -17,6 +17,7 @@ Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``) 
 
     python validation/segregation/run_segregation.py run [--only ROW ...]
     python validation/segregation/run_segregation.py table     # results/segregation.csv, table.md, segregation.png
+    python validation/segregation/run_segregation.py convergence   # the two-fluid size row: half dt, finer mesh
 
 From ``drumflow measure`` of each run's folder (``out/<row>/measured/metrics.json``, the
 measurement layer's ``mixing``; the same call for both models): the radial segregation index
@@ -264,13 +265,57 @@ def share_map(row: str):
     return c, c, share
 
 
+#: the numerical check of the two-fluid size row: 8 s on 001's mesh, at half the time step and on a
+#: finer mesh (settings of [model.continuum] over the row's)
+CONVERGENCE = {
+    "reference": {},
+    "half_time_step": {"numerics": {"courant": 0.4, "max_time_step_s": 1.25e-3, "acoustic_courant_implicit": 3.0}},
+    "mesh_1_50": {"cell_size_over_radius": 0.02},
+}
+CONVERGENCE_ROW = "size_001drum_two_fluid"
+
+
+def convergence() -> None:
+    """``out/convergence/<variant>/``: the two-fluid size row for 8 s per :data:`CONVERGENCE`
+    variant; prints each variant's steady index (mean over 4-8 s), largest share of a and theta_m."""
+    from drumflow.api import measure, run
+
+    print("| variant | steady I_r (4-8 s) | largest share of a | theta_m [deg] |")
+    print("|---|---|---|---|")
+    for name, over in CONVERGENCE.items():
+        data = row_case(CONVERGENCE_ROW).to_dict()
+        cont = data["model"]["continuum"]
+        cont["duration_s"] = 8.0
+        over = copy.deepcopy(over)
+        cont.setdefault("numerics", {}).update(over.pop("numerics", {}))
+        cont.update(over)
+        folder = OUT / "convergence" / name
+        data["output"] = {"directory": str(folder), "figures": False}
+        from drumflow.case import build_case
+
+        if not (folder / "metrics.json").is_file():
+            run(build_case(data))
+        measure(folder, out=folder / "measured", figures=False)
+        mix = json.loads((folder / "measured" / "metrics.json").read_text(encoding="utf-8"))["mixing"]
+        t = np.asarray(mix["radial_segregation_series"]["time_s"], float)
+        index = np.asarray(mix["radial_segregation_series"]["index"], float)
+        run_metrics = json.loads((folder / "metrics.json").read_text(encoding="utf-8"))
+        print(f"| {name} | {float(np.mean(index[t >= 4.0])):.4f} | "
+              f"{max(mix['share_a_along_centre_normal']['share_a']):.3f} | "
+              f"{run_metrics['angle_of_repose_max_local_deg']:.2f} |", flush=True)
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     sub = p.add_subparsers(dest="command", required=True)
     r = sub.add_parser("run", help="run the rows that have no finished run of their case")
     r.add_argument("--only", nargs="+", choices=list(ROWS), help="these rows only")
     sub.add_parser("table", help="results/segregation.csv, table.md and segregation.png")
+    sub.add_parser("convergence", help="the two-fluid size row at half the time step and on a finer mesh")
     args = p.parse_args(argv)
+    if args.command == "convergence":
+        convergence()
+        return 0
     if args.command == "run":
         for row in args.only or list(ROWS):
             run_row(row)
