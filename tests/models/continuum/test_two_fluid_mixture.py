@@ -191,3 +191,19 @@ def test_a_two_fluid_run_resumed_from_its_checkpoint_arrays_goes_on_bit_for_bit(
     a, b = checkpoint_arrays(whole.solver.state), checkpoint_arrays(resumed.solver.state)
     for k in a:
         np.testing.assert_array_equal(a[k], b[k], err_msg=k)
+
+
+def test_the_relative_velocity_is_an_output_field_of_the_two_fluid_form_only():
+    """``fields.nc``'s variables (``snapshot_arrays``): the two-fluid form adds ``u_ab``, ``v_ab``,
+    the faces' relative velocity at the cell centres (nonzero in the bed after 60 steps of a
+    layered load, NaN outside the drum); the segregation equation adds none."""
+    from drumflow.models.continuum.model import snapshot_arrays
+
+    two_fluid = _mixture_model(initial_state="layered", solid_stress="kinetic_theory")
+    _steps(two_fluid, 60)
+    out = snapshot_arrays(two_fluid.solver)
+    bed = two_fluid.grid.active & (two_fluid.solver.state.phi > 0.3)
+    assert np.all(np.isfinite(out["u_ab"][bed])) and np.any(out["v_ab"][bed] != 0.0)
+    assert np.all(np.isnan(out["u_ab"][~two_fluid.grid.active]))
+    equation = _mixture_model(initial_state="layered")
+    assert "u_ab" not in snapshot_arrays(equation.solver)

@@ -71,6 +71,8 @@ VARIABLES: dict[str, tuple[str, str]] = {
     "granular_temperature": ("m2 s-2", "granular temperature Theta"),
     "solid_fraction_a": ("1", "solid volume fraction of the mixture's first species"),
     "solid_fraction_b": ("1", "solid volume fraction of the mixture's second species"),
+    "u_ab": ("m s-1", "two-fluid mixture: velocity of the first species relative to the second, x component"),
+    "v_ab": ("m s-1", "two-fluid mixture: velocity of the first species relative to the second, y component"),
 }
 
 
@@ -161,6 +163,7 @@ def snapshot_arrays(solver) -> dict[str, np.ndarray]:
     if solver.species is not None:
         out["solid_fraction_a"] = st.phi_a
         out["solid_fraction_b"] = st.phi - st.phi_a
+        out.update(solver.species.output_fields(st, g))
     res = {}
     for k, v in out.items():
         v = np.asarray(v, dtype=float)

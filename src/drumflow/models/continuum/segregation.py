@@ -237,6 +237,10 @@ class SpeciesTransport:
         self.last_substeps = 0
         self._cells = None
 
+    def output_fields(self, state, grid) -> dict[str, np.ndarray]:
+        """Cell fields of the transport for ``fields.nc`` beyond the two species' fractions: none."""
+        return {}
+
     def advance(self, solver, phi_old, phi_adv, stages, pressure_volumes, dt) -> np.ndarray:
         """``phi_a`` at the end of a step: carried through the advection's two stages ``stages =
         (F1x, F1y, phi1, F2x, F2y)`` (:func:`.operators.advect_with_fluxes`, from ``phi_old`` to

@@ -230,6 +230,13 @@ class TwoFluidTransport(SpeciesTransport):
     against the second by the two-fluid relative velocity (module docstring), which the state
     keeps on the faces (``Fields.w_ax``, ``w_ay``)."""
 
+    def output_fields(self, state, grid) -> dict[str, np.ndarray]:
+        """``u_ab``, ``v_ab``: the relative velocity ``u_a - u_b`` at the cell centres [m/s], the
+        aperture-weighted mean of each cell's two faces in each direction
+        (:func:`.operators.face_to_cell`; a face without a bed on both sides counts as 0)."""
+        u_ab, v_ab = op.face_to_cell(state.w_ax, state.w_ay, grid.ax, grid.ay, grid.alpha)
+        return {"u_ab": u_ab, "v_ab": v_ab}
+
     def _rates(self, solver, phi_a, live, w_x, w_y, dt):
         s, g = solver.state, solver.grid
         phi = s.phi
