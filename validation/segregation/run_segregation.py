@@ -10,7 +10,9 @@ Rows (case files in this folder; each row runs one case file on one model):
 * ``density_001drum_*``: 50/50 2 mm steel and glass in the same drum
   (``density_steel_glass_2mm.toml``);
 * ``rong2020_*``: 50/50 glass of 1.5 and 3 mm (2600 kg/m3) in the 150 mm x 10 mm drum of 002's
-  study [21], the same case file on the three models (``rong2020_drum_glass_1.5_3mm.toml``).
+  study [21], the same case file on the three models (``rong2020_drum_glass_1.5_3mm.toml``);
+* ``rong2020_density_*``: 50/50 2 mm steel and glass in the same drum, on the three models
+  (``rong2020_drum_steel_glass_2mm.toml``).
 
 Every run goes through ``drumflow.api.run`` (the code path of ``drumflow run``) into
 ``out/<row>/``. A folder that holds a finished run of the same resolved case is read, not rerun.
@@ -59,6 +61,9 @@ ROWS: dict[str, tuple[str, str, dict]] = {
     "rong2020_continuum": ("rong2020_drum_glass_1.5_3mm.toml", "continuum", {}),
     "rong2020_two_fluid": ("rong2020_drum_glass_1.5_3mm.toml", "continuum", TWO_FLUID),
     "rong2020_dem": ("rong2020_drum_glass_1.5_3mm.toml", "dem", {}),
+    "rong2020_density_continuum": ("rong2020_drum_steel_glass_2mm.toml", "continuum", {}),
+    "rong2020_density_two_fluid": ("rong2020_drum_steel_glass_2mm.toml", "continuum", TWO_FLUID),
+    "rong2020_density_dem": ("rong2020_drum_steel_glass_2mm.toml", "dem", {}),
 }
 
 
