@@ -82,7 +82,7 @@ def row_case(row: str):
 
 
 def model_label(row: str) -> str:
-    """``dem``, ``continuum (segregation eq.)`` or ``continuum (two-fluid)``."""
+    """``dem``, ``continuum (segregation eq.)`` or ``continuum (two-fluid, <temperature> Theta)``."""
     kind, continuum = ROWS[row][1], ROWS[row][2]
     if kind != "continuum":
         return kind
@@ -284,6 +284,7 @@ def convergence() -> None:
     """``out/convergence/<variant>/``: the two-fluid size row for 8 s per :data:`CONVERGENCE`
     variant; prints each variant's steady index (mean over 4-8 s), largest share of a and theta_m."""
     from drumflow.api import measure, run
+    from drumflow.case import build_case
 
     print("| variant | steady I_r (4-8 s) | largest share of a | theta_m [deg] |")
     print("|---|---|---|---|")
@@ -296,8 +297,6 @@ def convergence() -> None:
         cont.update(over)
         folder = OUT / "convergence" / name
         data["output"] = {"directory": str(folder), "figures": False}
-        from drumflow.case import build_case
-
         if not (folder / "metrics.json").is_file():
             run(build_case(data))
         measure(folder, out=folder / "measured", figures=False)
