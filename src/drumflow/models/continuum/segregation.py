@@ -228,6 +228,23 @@ def _segregation_diffusion_rates(phi, conc, wx, wy, diff, ax, ay, h, live):
     return rate, out_cap
 
 
+def flux_cells(solver) -> np.ndarray:
+    """The cells whose faces take the segregation (or relative) and diffusion fluxes: those that
+    carry solid stress (:meth:`.solver.ContinuumSolver.stress_cells`), of aperture fraction at
+    least :data:`MIN_ALPHA`."""
+    return solver.stress_cells(solver.state.phi) & (solver.grid.alpha >= MIN_ALPHA)
+
+
+def substep_count(out_cap, live, volume, phi, dt) -> int:
+    """Equal sub-steps of ``dt``, as many as keep each live cell's outflow (``out_cap`` [m^2/s], at
+    the first rates) below :data:`SUBSTEP_COURANT` of its content ``volume phi``."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        fastest = float(np.where(live, out_cap / (volume * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
+    if math.isfinite(fastest) and fastest * dt > SUBSTEP_COURANT:
+        return math.ceil(fastest * dt / SUBSTEP_COURANT)
+    return 1
+
+
 class SpeciesTransport:
     """The segregation equation on a solver's grid (module docstring): :meth:`advance` after each
     step of the solid fraction."""
@@ -289,14 +306,11 @@ class SpeciesTransport:
         w = self.closure.segregation_length_m * gamma
         wx, wy = w * (ux - along * tx), w * (uy - along * ty)
         diff = self.closure.diffusivity(gamma)
-        live = g.active & (phi > solver.opt.phi_cfl) & (g.alpha >= MIN_ALPHA)
+        live = flux_cells(solver)
         V = np.where(g.active, g.volume, 1.0)
         conc = concentration(phi_a, phi)
         rate, cap = _segregation_diffusion_rates(phi, conc, wx, wy, diff, g.ax, g.ay, g.h, live)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fastest = float(np.where(live, cap / (V * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
-        # equal sub-steps, as many as the step's first rates need
-        n = math.ceil(fastest * dt / SUBSTEP_COURANT) if math.isfinite(fastest) and fastest * dt > SUBSTEP_COURANT else 1
+        n = substep_count(cap, live, V, phi, dt)
         for k in range(n):
             if k > 0:
                 conc = concentration(phi_a, phi)

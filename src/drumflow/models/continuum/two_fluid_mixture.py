@@ -81,7 +81,7 @@ from numba import njit
 
 from drumflow.models.continuum import operators as op
 from drumflow.models.continuum.closures import binary_kinetic_theory as bkt
-from drumflow.models.continuum.segregation import MIN_ALPHA, SUBSTEP_COURANT, SpeciesTransport, concentration
+from drumflow.models.continuum.segregation import SpeciesTransport, concentration, flux_cells, substep_count
 
 
 @dataclass(frozen=True)
@@ -250,13 +250,10 @@ class TwoFluidTransport(SpeciesTransport):
         """``phi_a`` after the relative fluxes of ``dt`` on the solver's new state; the relative
         velocity advanced with it, in the same sub-steps (the first sized by a trial over ``dt``)."""
         s, g = solver.state, solver.grid
-        phi = s.phi
-        live = g.active & (phi > solver.opt.phi_cfl) & (g.alpha >= MIN_ALPHA)
+        live = flux_cells(solver)
         V = np.where(g.active, g.volume, 1.0)
         trial = self._rates(solver, phi_a, live, s.w_ax, s.w_ay, dt)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            fastest = float(np.where(live, trial[3] / (V * np.maximum(phi, 1e-300)), 0.0).max(initial=0.0))
-        n = math.ceil(fastest * dt / SUBSTEP_COURANT) if math.isfinite(fastest) and fastest * dt > SUBSTEP_COURANT else 1
+        n = substep_count(trial[3], live, V, s.phi, dt)
         if n == 1:  # the trial over dt is the step
             w_x, w_y, rate, _ = trial
             phi_a = phi_a + dt * rate / V
